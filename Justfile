@@ -1,0 +1,30 @@
+# Short names for cargo xtask commands (`just` is optional: cargo xtask is the real entry point).
+
+# Reproduce the design report into target/reproduce/
+reproduce:
+    cargo xtask reproduce
+
+# All tests
+test:
+    cargo test --workspace
+
+# What CI runs
+ci:
+    bash .ci/run
+
+# Lints
+lint:
+    cargo fmt --all -- --check
+    cargo clippy --workspace --all-targets -- -D warnings
+
+# Criterion benchmarks (short measurement)
+bench:
+    cargo bench --workspace -- --warm-up-time 1 --measurement-time 3
+
+# Forward kinematics of the report's worked example
+fk:
+    cargo xtask fk --chain fixtures/report_chain.json --q "0,60,0,0,60,0,0" --deg --json
+
+# Monte Carlo workspace of the default robot
+workspace:
+    cargo xtask workspace --samples 30000 --seed 1 --out target/workspace --json

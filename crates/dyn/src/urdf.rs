@@ -1,0 +1,161 @@
+//! The planar model as URDF (ROS conventions: x forward, z up, y to the robot's left), so
+//! that Pinocchio, MuJoCo or RViz load exactly the model of this crate (report §3.2–3.3).
+//!
+//! Mapping: our planar (x, y) is URDF (x, z). Nine joints whose values are exactly q in the
+//! report's order and sign (eq. 3.1): `q1_x` (prismatic, axis 1 0 0) and `q2_z` (prismatic,
+//! axis 0 0 1) carry two massless links to the hip centre, `q3_pitch` turns the trunk, then
+//! `q4_hip_r`, `q5_knee_r`, `q6_ankle_r`, `q7_hip_l`, `q8_knee_l`, `q9_ankle_l`. A planar
+//! counter-clockwise angle (x towards y) is a rotation about URDF −y, so every revolute axis
+//! is `0 -1 0`. The names keep Pinocchio's name-ordered traversal equal to q. Each leg hangs
+//! at ±`hip_half_width_m` along y: an offset along the rotation axes changes nothing in the
+//! planar dynamics. Inertia tensors are diagonal with I_xx = I_yy = I_zz = the sagittal
+//! inertia (only I_yy enters the planar motion; equal values satisfy the triangle
+//! inequalities). Heel and toe spheres are collision geometry of the feet.
+
+use std::fmt::Write as _;
+
+use biped_model::{Robot, Segment};
+
+/// Writes one `<link>` with inertial data (COM planar (x, y) → URDF (x, 0, y)).
+fn link(out: &mut String, name: &str, seg: &Segment, spheres: Option<(&Robot, bool)>) {
+    let [cx, cy] = seg.com_m;
+    let i = seg.inertia_kgm2;
+    let _ = writeln!(out, "  <link name=\"{name}\">");
+    let _ = writeln!(out, "    <inertial>");
+    let _ = writeln!(out, "      <origin xyz=\"{cx} 0 {cy}\" rpy=\"0 0 0\"/>");
+    let _ = writeln!(out, "      <mass value=\"{}\"/>", seg.mass_kg);
+    let _ = writeln!(
+        out,
+        "      <inertia ixx=\"{i}\" ixy=\"0\" ixz=\"0\" iyy=\"{i}\" iyz=\"0\" izz=\"{i}\"/>"
+    );
+    let _ = writeln!(out, "    </inertial>");
+    if let Some((robot, _)) = spheres {
+        let c = &robot.contact;
+        for (tag, p) in [("heel", c.heel_m), ("toe", c.toe_m)] {
+            let _ = writeln!(out, "    <collision name=\"{name}_{tag}\">");
+            let _ = writeln!(
+                out,
+                "      <origin xyz=\"{} 0 {}\" rpy=\"0 0 0\"/>",
+                p[0], p[1]
+            );
+            let _ = writeln!(
+                out,
+                "      <geometry><sphere radius=\"{}\"/></geometry>",
+                c.radius_m
+            );
+            let _ = writeln!(out, "    </collision>");
+        }
+    }
+    let _ = writeln!(out, "  </link>");
+}
+
+/// Writes one `<joint>`.
+fn joint(
+    out: &mut String,
+    name: &str,
+    kind: &str,
+    parent: &str,
+    child: &str,
+    xyz: [f64; 3],
+    axis: &str,
+) {
+    let (lo, hi) = if kind == "prismatic" {
+        (-100.0, 100.0)
+    } else {
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    };
+    let _ = writeln!(out, "  <joint name=\"{name}\" type=\"{kind}\">");
+    let _ = writeln!(out, "    <parent link=\"{parent}\"/>");
+    let _ = writeln!(out, "    <child link=\"{child}\"/>");
+    let _ = writeln!(
+        out,
+        "    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
+        xyz[0], xyz[1], xyz[2]
+    );
+    let _ = writeln!(out, "    <axis xyz=\"{axis}\"/>");
+    let _ = writeln!(
+        out,
+        "    <limit lower=\"{lo}\" upper=\"{hi}\" effort=\"1000\" velocity=\"100\"/>"
+    );
+    let _ = writeln!(out, "  </joint>");
+}
+
+/// The URDF text of the planar robot (see the module header for the mapping).
+pub fn urdf(robot: &Robot) -> String {
+    let s = &robot.segments;
+    let lt = robot.thigh_length_m();
+    let ls = robot.shank_length_m();
+    let w = robot.hip_half_width_m;
+    let mut out = String::new();
+    let _ = writeln!(out, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(
+        out,
+        "<!-- Planar 9-DOF model of {} exported by biped-dyn (report eq. 3.1): joint values = q \
+         = (x_UB, y_UB, q_UB, q_rh, q_rk, q_ra, q_lh, q_lk, q_la). Planar y = URDF z. \
+         Gravity {} m/s^2 along -z. -->",
+        robot.name, robot.gravity_mps2
+    );
+    let _ = writeln!(out, "<robot name=\"{}\">", robot.name);
+    let _ = writeln!(out, "  <link name=\"world\"/>");
+    let _ = writeln!(out, "  <link name=\"base_x\"/>");
+    let _ = writeln!(out, "  <link name=\"base_z\"/>");
+    joint(
+        &mut out,
+        "q1_x",
+        "prismatic",
+        "world",
+        "base_x",
+        [0.0; 3],
+        "1 0 0",
+    );
+    joint(
+        &mut out,
+        "q2_z",
+        "prismatic",
+        "base_x",
+        "base_z",
+        [0.0; 3],
+        "0 0 1",
+    );
+    link(&mut out, "trunk", &s.trunk, None);
+    joint(
+        &mut out, "q3_pitch", "revolute", "base_z", "trunk", [0.0; 3], "0 -1 0",
+    );
+    for (side, y, first) in [("r", -w, 4), ("l", w, 7)] {
+        let thigh = format!("thigh_{side}");
+        let shank = format!("shank_{side}");
+        let foot = format!("foot_{side}");
+        link(&mut out, &thigh, &s.thigh, None);
+        joint(
+            &mut out,
+            &format!("q{}_hip_{side}", first),
+            "revolute",
+            "trunk",
+            &thigh,
+            [0.0, y, 0.0],
+            "0 -1 0",
+        );
+        link(&mut out, &shank, &s.shank, None);
+        joint(
+            &mut out,
+            &format!("q{}_knee_{side}", first + 1),
+            "revolute",
+            &thigh,
+            &shank,
+            [0.0, 0.0, -lt],
+            "0 -1 0",
+        );
+        link(&mut out, &foot, &s.foot, Some((robot, true)));
+        joint(
+            &mut out,
+            &format!("q{}_ankle_{side}", first + 2),
+            "revolute",
+            &shank,
+            &foot,
+            [0.0, 0.0, -ls],
+            "0 -1 0",
+        );
+    }
+    let _ = writeln!(out, "</robot>");
+    out
+}

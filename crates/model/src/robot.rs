@@ -1,0 +1,203 @@
+//! The planar robot description (report §3.3: seven bodies, eq. 3.4–3.8) plus the 3-D leg
+//! chain (report §2.1) and the foot contact spheres (report §3.5).
+//!
+//! Frames and signs (used by every crate):
+//! - world: x forward, y up (the sagittal plane, seen from the robot's left side);
+//! - planar angles are counter-clockwise positive; at all joint angles zero the legs hang
+//!   straight down from the hip and the foot is flat;
+//! - hip positive = flexion, knee positive = extension (so flexion is negative, as OpenSim's
+//!   `knee_angle`), ankle positive = dorsiflexion;
+//! - each segment's COM is given in its own frame: trunk from the hip centre, thigh from the
+//!   hip, shank from the knee, foot (and contact spheres) from the ankle.
+
+use serde::{Deserialize, Serialize};
+
+use crate::chain::ChainDesc;
+use crate::error::{ModelError, finite, positive};
+
+/// One rigid segment in the sagittal plane.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Segment {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of mass (x forward, y up) in the segment's frame, m.
+    pub com_m: [f64; 2],
+    /// Sagittal moment of inertia about the COM (Izz), kg·m².
+    pub inertia_kgm2: f64,
+    /// Joint-to-joint length, m (thigh: hip→knee, shank: knee→ankle); `null` for trunk, foot.
+    #[serde(default)]
+    pub length_m: Option<f64>,
+}
+
+/// The four segment types; each leg has one thigh, one shank and one foot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Segments {
+    /// Trunk (upper body, UB): pelvis + torso. COM from the hip centre.
+    pub trunk: Segment,
+    /// Thigh (femur). COM from the hip.
+    pub thigh: Segment,
+    /// Shank (tibia). COM from the knee.
+    pub shank: Segment,
+    /// Foot (talus + calcaneus + toes). COM from the ankle.
+    pub foot: Segment,
+}
+
+/// Heel and toe contact spheres of each foot (report §3.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactGeometry {
+    /// Sphere radius, m.
+    pub radius_m: f64,
+    /// Heel sphere centre from the ankle, in the foot frame, m.
+    pub heel_m: [f64; 2],
+    /// Toe sphere centre from the ankle, in the foot frame, m.
+    pub toe_m: [f64; 2],
+}
+
+/// A validated robot description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Name of the robot.
+    pub name: String,
+    /// Free-text provenance of the numbers.
+    #[serde(default)]
+    pub note: String,
+    /// Standing height, m.
+    pub height_m: f64,
+    /// Total mass, m; must equal trunk + 2 × (thigh + shank + foot).
+    pub total_mass_kg: f64,
+    /// Gravitational acceleration, m/s² (positive; acts along −y).
+    pub gravity_mps2: f64,
+    /// Half the distance between the hip centres, m (3-D chain, d1).
+    pub hip_half_width_m: f64,
+    /// Segment parameters.
+    pub segments: Segments,
+    /// Foot contact spheres.
+    pub contact: ContactGeometry,
+    /// The left leg as a DH chain (report Table 2.1, corrected; lengths in m).
+    pub leg_chain: ChainDesc,
+}
+
+/// Allowed difference between the sum of the segment masses and `total_mass_kg`.
+pub const MASS_TOLERANCE_KG: f64 = 1e-3;
+
+impl Robot {
+    /// The embedded default robot (`fixtures/robot.json`: 1.28 m, 60 kg).
+    pub fn default_robot() -> Result<Self, ModelError> {
+        Self::from_json_str(crate::DEFAULT_ROBOT_JSON, "fixtures/robot.json (embedded)")
+    }
+
+    /// Parses and validates a robot from JSON text; `origin` names the source in errors.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Self, ModelError> {
+        let robot: Robot = serde_json::from_str(text).map_err(|e| ModelError::json(origin, &e))?;
+        robot.validate()?;
+        Ok(robot)
+    }
+
+    /// Reads, parses and validates a robot file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_json_str(&text, &path.display().to_string())
+    }
+
+    /// Serialises the description as pretty JSON.
+    pub fn to_json_string(&self) -> String {
+        // Serialising plain structs of f64/String cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Checks every rule; the error names the field and the rule broken.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        positive(|| "height_m".into(), self.height_m)?;
+        positive(|| "total_mass_kg".into(), self.total_mass_kg)?;
+        positive(|| "gravity_mps2".into(), self.gravity_mps2)?;
+        positive(|| "hip_half_width_m".into(), self.hip_half_width_m)?;
+        let s = &self.segments;
+        for (name, seg, needs_length) in [
+            ("trunk", &s.trunk, false),
+            ("thigh", &s.thigh, true),
+            ("shank", &s.shank, true),
+            ("foot", &s.foot, false),
+        ] {
+            let f = |k: &str| format!("segments.{name}.{k}");
+            positive(|| f("mass_kg"), seg.mass_kg)?;
+            finite(|| f("com_m[0]"), seg.com_m[0])?;
+            finite(|| f("com_m[1]"), seg.com_m[1])?;
+            positive(|| f("inertia_kgm2"), seg.inertia_kgm2)?;
+            match seg.length_m {
+                Some(l) => positive(|| f("length_m"), l)?,
+                None if needs_length => {
+                    return Err(ModelError::Invalid {
+                        field: f("length_m"),
+                        message: format!("the {name} needs its joint-to-joint length in m"),
+                    });
+                }
+                None => {}
+            }
+        }
+        let sum = self.segment_mass_sum();
+        if (sum - self.total_mass_kg).abs() > MASS_TOLERANCE_KG {
+            return Err(ModelError::MassMismatch {
+                sum,
+                total: self.total_mass_kg,
+                tol: MASS_TOLERANCE_KG,
+            });
+        }
+        let c = &self.contact;
+        positive(|| "contact.radius_m".into(), c.radius_m)?;
+        for (k, v) in [
+            ("heel_m[0]", c.heel_m[0]),
+            ("heel_m[1]", c.heel_m[1]),
+            ("toe_m[0]", c.toe_m[0]),
+            ("toe_m[1]", c.toe_m[1]),
+        ] {
+            finite(|| format!("contact.{k}"), v)?;
+        }
+        if c.toe_m[0] <= c.heel_m[0] {
+            return Err(ModelError::Invalid {
+                field: "contact.toe_m[0]".into(),
+                message: format!(
+                    "the toe sphere ({} m) must lie ahead of the heel sphere ({} m)",
+                    c.toe_m[0], c.heel_m[0]
+                ),
+            });
+        }
+        self.leg_chain.validate("leg_chain.")?;
+        Ok(())
+    }
+
+    /// Trunk + 2 × (thigh + shank + foot), kg.
+    pub fn segment_mass_sum(&self) -> f64 {
+        let s = &self.segments;
+        s.trunk.mass_kg + 2.0 * (s.thigh.mass_kg + s.shank.mass_kg + s.foot.mass_kg)
+    }
+
+    /// Thigh length (hip→knee), m. Validation guarantees it is present.
+    pub fn thigh_length_m(&self) -> f64 {
+        self.segments.thigh.length_m.unwrap_or(0.0)
+    }
+
+    /// Shank length (knee→ankle), m. Validation guarantees it is present.
+    pub fn shank_length_m(&self) -> f64 {
+        self.segments.shank.length_m.unwrap_or(0.0)
+    }
+
+    /// Leg length hip→ankle with the leg straight, m.
+    pub fn leg_length_m(&self) -> f64 {
+        self.thigh_length_m() + self.shank_length_m()
+    }
+
+    /// Height of the hip centre above flat ground when standing straight with both feet flat
+    /// and the contact spheres just touching (no penetration), m.
+    pub fn standing_hip_height_m(&self) -> f64 {
+        let c = &self.contact;
+        let lowest = c.heel_m[1].min(c.toe_m[1]) - c.radius_m;
+        self.leg_length_m() - lowest
+    }
+}

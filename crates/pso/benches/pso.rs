@@ -1,0 +1,87 @@
+//! Speed of the swarm: its own overhead per particle update (`tell` with precomputed costs,
+//! report Table 4.1's m = 100, D = 12), and parallel evaluation of an expensive cost
+//! (≈ 1 ms per particle, a calibrated busy loop) on explicit rayon pools of 1 and 2 threads.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use biped_pso::{Bounds, Swarm, Variant, minimize};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+/// A deterministic cost that burns `work` loop iterations (pure function of `x`).
+fn expensive(x: &[f64], work: u64) -> f64 {
+    let mut s = x.iter().sum::<f64>();
+    for k in 0..work {
+        s = (s * 1.000_000_1 + (k as f64) * 1e-9).sin();
+    }
+    s + x.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// Loop count that makes [`expensive`] take about `target` on this machine.
+fn calibrate(target: Duration) -> u64 {
+    let x = [0.5; 12];
+    let mut work = 10_000u64;
+    loop {
+        let t = Instant::now();
+        black_box(expensive(black_box(&x), work));
+        let dt = t.elapsed();
+        if dt > Duration::from_millis(20) {
+            return (work as f64 * target.as_secs_f64() / dt.as_secs_f64()) as u64;
+        }
+        work *= 2;
+    }
+}
+
+fn overhead(c: &mut Criterion) {
+    let mut g = c.benchmark_group("swarm_overhead");
+    for variant in [Variant::Report, Variant::Constriction] {
+        let m = 100;
+        let bounds = Bounds::uniform(12, 0.0, 120.0).expect("valid bounds");
+        let cfg = variant.config().with_particles(m).with_max_iters(usize::MAX);
+        let costs: Vec<f64> = (0..m).map(|i| ((i * 37) % 101) as f64).collect();
+        g.throughput(Throughput::Elements(m as u64));
+        g.bench_function(BenchmarkId::new("tell_100x12", variant.name()), |b| {
+            let mut swarm = Swarm::new(bounds.clone(), cfg.clone()).expect("valid config");
+            b.iter(|| {
+                black_box(swarm.ask());
+                swarm.tell(black_box(&costs)).expect("costs match");
+            });
+        });
+    }
+    g.finish();
+}
+
+fn parallel(c: &mut Criterion) {
+    let work = calibrate(Duration::from_millis(1));
+    let t = Instant::now();
+    black_box(expensive(black_box(&[0.5; 12]), work));
+    eprintln!("expensive cost: {work} loop iterations, {:?} per evaluation", t.elapsed());
+    let (m, iters) = (24, 4);
+    let bounds = Bounds::uniform(12, -5.0, 5.0).expect("valid bounds");
+    let cfg = Variant::Constriction
+        .config()
+        .with_particles(m)
+        .with_max_iters(iters)
+        .with_seed(1);
+    let mut g = c.benchmark_group("parallel_eval_1ms");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements((m * iters) as u64));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        g.bench_function(BenchmarkId::new("minimize_24x4", format!("{threads}t")), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    minimize(|x| expensive(x, work), bounds.clone(), cfg.clone())
+                        .expect("valid run")
+                })
+            });
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, overhead, parallel);
+criterion_main!(benches);

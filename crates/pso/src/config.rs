@@ -1,0 +1,227 @@
+//! Configuration of a swarm: coefficients of the velocity update (report eq. 4.2)
+//!
+//! `v ← w·v + c1·r1⊙(p − x) + c2·r2⊙(g − x)`, r1, r2 ~ U[0, 1) per coordinate,
+//!
+//! the position update (report eq. 4.3 as printed, `x ← x + v_old`, or the standard
+//! `x ← x + v_new`), the velocity limit `|v_j| ≤ f·(hi_j − lo_j)`, the initial velocities,
+//! the confinement rule, the seed and the stopping rules. Named presets live in
+//! [`crate::Variant`]; [`Config::validate`] turns every bad number into a typed error.
+
+use crate::{Boundary, PsoError};
+
+/// Inertia weight `w` of the velocity update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Inertia {
+    /// The same `w` at every iteration.
+    Constant(f64),
+    /// `w` decreasing linearly from `start` (first move) to `end` (move after the last
+    /// budgeted iteration): Shi & Eberhart (1999).
+    Linear {
+        /// `w` for the first velocity update.
+        start: f64,
+        /// `w` for the last velocity update of the iteration budget.
+        end: f64,
+    },
+}
+
+impl Inertia {
+    /// `w` for the velocity update that follows iteration `k` (0-based) of a budget of
+    /// `max_iters` iterations; the linear schedule stays at `end` beyond the budget.
+    pub fn at(self, k: usize, max_iters: usize) -> f64 {
+        match self {
+            Inertia::Constant(w) => w,
+            Inertia::Linear { start, end } => {
+                let t = if max_iters > 1 {
+                    (k as f64 / (max_iters - 1) as f64).min(1.0)
+                } else {
+                    1.0
+                };
+                start + (end - start) * t
+            }
+        }
+    }
+}
+
+/// Which velocity moves the particle (erratum 6 of the report).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UpdateForm {
+    /// `x(k+1) = x(k) + v(k+1)`: the canonical PSO (Shi & Eberhart 1998).
+    Standard,
+    /// `x(k+1) = x(k) + v(k)`: report eq. 4.3 as printed (the velocity before the update).
+    Printed,
+}
+
+impl UpdateForm {
+    /// Text saying which form ran, for tables and logs.
+    pub fn describe(self) -> &'static str {
+        match self {
+            UpdateForm::Standard => "standard x <- x + v_new",
+            UpdateForm::Printed => "as printed (eq. 4.3) x <- x + v_old",
+        }
+    }
+}
+
+/// How the initial velocities are drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VelocityInit {
+    /// All zero.
+    Zero,
+    /// `v_j ~ U(−f·range_j, f·range_j)` with the given fraction `f`.
+    Uniform(f64),
+    /// `v_j ~ U(lo_j − x_j, hi_j − x_j)`: SPSO-2011's initialisation (Clerc 2012).
+    TowardsBounds,
+}
+
+/// Stop when the global best has not improved by more than `tolerance` (absolute) for
+/// `iterations` consecutive iterations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stall {
+    /// Number of iterations without improvement that stops the run (≥ 1).
+    pub iterations: usize,
+    /// Improvement of the global-best cost that counts as progress (≥ 0).
+    pub tolerance: f64,
+}
+
+/// Everything a [`crate::Swarm`] needs besides its bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Swarm size m (report Table 4.1: 100).
+    pub particles: usize,
+    /// Inertia weight schedule.
+    pub inertia: Inertia,
+    /// Cognitive coefficient c1 (pull to the particle's own best).
+    pub c1: f64,
+    /// Social coefficient c2 (pull to the swarm's best).
+    pub c2: f64,
+    /// Position update form.
+    pub update: UpdateForm,
+    /// Confinement rule at the bounds.
+    pub boundary: Boundary,
+    /// Velocity limit as a fraction of each dimension's range (`None`: unlimited).
+    pub velocity_limit: Option<f64>,
+    /// Initial velocities.
+    pub velocity_init: VelocityInit,
+    /// Seed of the ChaCha8 stream that draws every random number.
+    pub seed: u64,
+    /// Iteration budget n (report Table 4.1: 50); one iteration = one `tell`.
+    pub max_iters: usize,
+    /// Stop as soon as the global-best cost is ≤ this.
+    pub target_cost: Option<f64>,
+    /// Stop after a stall.
+    pub stall: Option<Stall>,
+    /// Keep every particle's position of every iteration in the history (report Fig. 4.4).
+    pub record_positions: bool,
+}
+
+fn finite(name: &'static str, value: f64, expected: &'static str) -> Result<(), PsoError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(PsoError::InvalidParameter {
+            name,
+            value,
+            expected,
+        })
+    }
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<(), PsoError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(PsoError::InvalidParameter {
+            name,
+            value,
+            expected: "a finite number >= 0",
+        })
+    }
+}
+
+impl Config {
+    /// Checks every field; the error names the field and the valid range.
+    pub fn validate(&self) -> Result<(), PsoError> {
+        if self.particles == 0 {
+            return Err(PsoError::ZeroParticles);
+        }
+        match self.inertia {
+            Inertia::Constant(w) => finite("inertia", w, "a finite number")?,
+            Inertia::Linear { start, end } => {
+                finite("inertia.start", start, "a finite number")?;
+                finite("inertia.end", end, "a finite number")?;
+            }
+        }
+        non_negative("c1", self.c1)?;
+        non_negative("c2", self.c2)?;
+        if let Some(f) = self.velocity_limit
+            && !(f.is_finite() && f > 0.0)
+        {
+            return Err(PsoError::InvalidParameter {
+                name: "velocity_limit",
+                value: f,
+                expected: "a finite fraction of the range > 0 (or no limit)",
+            });
+        }
+        if let VelocityInit::Uniform(f) = self.velocity_init {
+            non_negative("velocity_init", f)?;
+        }
+        if self.max_iters == 0 {
+            return Err(PsoError::InvalidParameter {
+                name: "max_iters",
+                value: 0.0,
+                expected: "at least 1 iteration",
+            });
+        }
+        if let Some(t) = self.target_cost {
+            finite("target_cost", t, "a finite number (or no target)")?;
+        }
+        if let Some(s) = self.stall {
+            if s.iterations == 0 {
+                return Err(PsoError::InvalidParameter {
+                    name: "stall.iterations",
+                    value: 0.0,
+                    expected: "at least 1 iteration",
+                });
+            }
+            non_negative("stall.tolerance", s.tolerance)?;
+        }
+        Ok(())
+    }
+
+    /// The same configuration with another seed.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// The same configuration with another swarm size.
+    pub fn with_particles(mut self, particles: usize) -> Self {
+        self.particles = particles;
+        self
+    }
+
+    /// The same configuration with another iteration budget.
+    pub fn with_max_iters(mut self, max_iters: usize) -> Self {
+        self.max_iters = max_iters;
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn linear_inertia_runs_from_start_to_end() {
+        // Shi & Eberhart (1999): 0.9 at the first move, 0.4 at the last of the budget.
+        let w = Inertia::Linear {
+            start: 0.9,
+            end: 0.4,
+        };
+        assert_relative_eq!(w.at(0, 11), 0.9);
+        assert_relative_eq!(w.at(5, 11), 0.65, epsilon = 1e-15);
+        assert_relative_eq!(w.at(10, 11), 0.4, epsilon = 1e-15);
+        assert_relative_eq!(w.at(50, 11), 0.4, epsilon = 1e-15);
+        assert_relative_eq!(w.at(0, 1), 0.4);
+    }
+}

@@ -1,0 +1,57 @@
+//! `cargo xtask` — biped's command line.
+//!
+//! Every scenario is a module with an `Args` struct (parsed by clap), a `run` function for
+//! its own subcommand and, where it belongs in the report, a `reproduce` function that adds
+//! its rows, figures and JSON to [`report::Report`]. `reproduce` runs them all in the
+//! report's order. Bad input exits with code 2 and one clear line; other failures exit 1.
+
+mod cli;
+mod fk;
+mod plot;
+mod report;
+mod reproduce;
+mod workspace;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// biped: design tools for a planar/3-D bipedal humanoid (kinematics, dynamics, contact,
+/// gait-tracking control with PSO, motor sizing) that reproduce its design report.
+#[derive(Parser)]
+#[command(name = "cargo xtask", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run every reproduction scenario and write report.md, summary.json and figures.
+    Reproduce(reproduce::Args),
+    /// Forward kinematics of a DH chain (report eq. 2.4/2.5).
+    Fk(fk::Args),
+    /// Monte Carlo workspace of a DH chain or of the robot's leg (report eq. 2.6, Fig. 2.3).
+    Workspace(workspace::Args),
+}
+
+fn main() -> ExitCode {
+    let parsed = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // clap prints help/version on stdout with exit 0; usage errors exit 2.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match parsed.cmd {
+        Cmd::Reproduce(a) => reproduce::run(&a),
+        Cmd::Fk(a) => fk::run(&a),
+        Cmd::Workspace(a) => workspace::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => cli::report_error(&e),
+    }
+}
