@@ -7,7 +7,10 @@
 
 mod cli;
 mod fk;
+mod gait;
+mod make_fixtures;
 mod plot;
+mod pso_bench;
 mod report;
 mod reproduce;
 mod workspace;
@@ -33,6 +36,12 @@ enum Cmd {
     Fk(fk::Args),
     /// Monte Carlo workspace of a DH chain or of the robot's leg (report eq. 2.6, Fig. 2.3).
     Workspace(workspace::Args),
+    /// Gait events, stance/stride statistics, cycles and Fig. 4.2 plots of an OpenSim IK file.
+    Gait(gait::Args),
+    /// One PSO run on a benchmark function (report §4.1, eq. 4.2-4.3, Table 4.1 presets).
+    PsoBench(pso_bench::Args),
+    /// Derive fixtures/gait/* (mean stride, stance GRF) from ../shared/data.
+    MakeFixtures(make_fixtures::Args),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +58,9 @@ fn main() -> ExitCode {
         Cmd::Reproduce(a) => reproduce::run(&a),
         Cmd::Fk(a) => fk::run(&a),
         Cmd::Workspace(a) => workspace::run(&a),
+        Cmd::Gait(a) => gait::run(&a),
+        Cmd::PsoBench(a) => pso_bench::run(&a),
+        Cmd::MakeFixtures(a) => make_fixtures::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

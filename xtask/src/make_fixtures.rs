@@ -5,7 +5,8 @@
 //!   (`long/subject01_walk1_ik.mot`, 0.5–4.0 s, two strides per leg) of the sagittal
 //!   angles of both legs (each leg normalised on its own heel strikes), `pelvis_tilt` and
 //!   the right hip centre's path (pelvis origin + R(tilt)·(−0.07244, −0.06772) m, sagittal,
-//!   from `planar/subject01.osim`; x with its stride mean removed), at 0…100 % of the
+//!   from `planar/subject01.osim`; x with its stride mean removed), each stride low-passed
+//!   at 6 Hz and resampled by Hermite interpolation, at 0…100 % of the
 //!   right stride; header: mean stride time, left heel-strike phase and stance fractions
 //!   from the 15 s force file (events at 20 N), and the belt speed estimated from the
 //!   stance ankle's backward speed (15–45 % of the cycle).
@@ -17,8 +18,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow};
 use biped_gait::{
-    DEFAULT_MIN_PHASE_S, DEFAULT_THRESHOLD_N, FootEvents, Grf, LegLengths, ReadOptions, Stride,
-    Table, WriteOptions, events_from_force, mean_sd_of, normalise_interval, read_storage,
+    DEFAULT_CUTOFF_HZ, DEFAULT_MIN_PHASE_S, DEFAULT_THRESHOLD_N, FootEvents, Grf, LegLengths, ReadOptions, Stride,
+    Table, WriteOptions, events_from_force, mean_sd_of, normalise_interval, normalise_interval_smooth, read_storage,
     storage_string, stride_stats, strides, strides_within,
 };
 
@@ -109,7 +110,19 @@ pub fn belt_speed(ik: &Table, side: &str, strides: &[Stride], legs: &LegLengths)
     Ok(v.iter().sum::<f64>() / v.len() as f64)
 }
 
-fn mean_of(time: &[f64], x: &[f64], st: &[Stride]) -> (Vec<f64>, Vec<f64>) {
+/// Mean ± SD of the strides of `x`, each low-passed at 6 Hz (OpenSim's ID cutoff for this
+/// trial) and resampled by Hermite interpolation with its filtered derivative.
+fn mean_of(time: &[f64], x: &[f64], st: &[Stride]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let curves = st
+        .iter()
+        .map(|s| normalise_interval_smooth(time, x, DEFAULT_CUTOFF_HZ, s.start_s, s.end_s, 101))
+        .collect::<Result<Vec<_>, _>>()?;
+    let m = mean_sd_of(&curves);
+    Ok((m.mean, m.sd))
+}
+
+/// Mean ± SD of raw (unfiltered) strides, linear resampling (forces at 600 Hz).
+fn mean_raw(time: &[f64], x: &[f64], st: &[Stride]) -> (Vec<f64>, Vec<f64>) {
     let curves: Vec<Vec<f64>> = st
         .iter()
         .map(|s| normalise_interval(time, x, s.start_s, s.end_s, 101))
@@ -155,12 +168,12 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     for (side, st) in [("r", &ir), ("l", &il)] {
         for j in ["hip_flexion", "knee_angle", "ankle_angle"] {
             let name = format!("{j}_{side}");
-            let (m, sd) = mean_of(&ik.time, ik.column(&name)?, st);
+            let (m, sd) = mean_of(&ik.time, ik.column(&name)?, st)?;
             t.push(&name, m)?;
             sds.push((format!("{name}_sd"), sd));
         }
     }
-    let (m, sd) = mean_of(&ik.time, ik.column("pelvis_tilt")?, &ir);
+    let (m, sd) = mean_of(&ik.time, ik.column("pelvis_tilt")?, &ir)?;
     t.push("pelvis_tilt", m)?;
     sds.push(("pelvis_tilt_sd".into(), sd));
     let hips: Vec<[f64; 2]> = (0..ik.len())
@@ -174,11 +187,11 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         .collect::<Result<_>>()?;
     let hx: Vec<f64> = hips.iter().map(|h| h[0]).collect();
     let hy: Vec<f64> = hips.iter().map(|h| h[1]).collect();
-    let (mut mx, sdx) = (mean_of(&ik.time, &hx, &ir).0, mean_of(&ik.time, &hx, &ir).1);
+    let (mut mx, sdx) = mean_of(&ik.time, &hx, &ir)?;
     let mean_x = mx[..100].iter().sum::<f64>() / 100.0;
     mx.iter_mut().for_each(|v| *v -= mean_x);
     t.push("hip_tx", mx)?;
-    let (my, sdy) = mean_of(&ik.time, &hy, &ir);
+    let (my, sdy) = mean_of(&ik.time, &hy, &ir)?;
     t.push("hip_ty", my)?;
     sds.push(("hip_tx_sd".into(), sdx));
     sds.push(("hip_ty_sd".into(), sdy));
@@ -220,8 +233,8 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     let fx: Vec<f64> = grf.right.force_n.iter().map(|f| f[0]).collect();
     let fy = grf.right.vertical_n();
-    let (mfx, sfx) = mean_of(&grf.time, &fx, &stances);
-    let (mfy, sfy) = mean_of(&grf.time, &fy, &stances);
+    let (mfx, sfx) = mean_raw(&grf.time, &fx, &stances);
+    let (mfy, sfy) = mean_raw(&grf.time, &fy, &stances);
     // CoP minus ankle x, on the GRF grid, for the stances inside the IK record.
     let ik_stances = strides_within(&ik.time, &stances);
     let mut cop_curves = Vec::new();

@@ -24,6 +24,8 @@ pub fn run(args: &Args) -> Result<()> {
     let mut rep = Report::new(&args.out, args.quick)?;
     crate::fk::reproduce(&mut rep)?;
     crate::workspace::reproduce(&mut rep)?;
+    crate::pso_bench::reproduce(&mut rep)?;
+    crate::gait::reproduce(&mut rep)?;
     rep.write()?;
     eprintln!("report written to {}", args.out.join("report.md").display());
     Ok(())

@@ -17,11 +17,9 @@ pub struct Scratch(MemBuffer);
 impl Scratch {
     /// Allocates the scratch (once per [`crate::Data`]).
     pub fn new() -> Self {
-        Scratch(MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(
-            NQ,
-            Par::Seq,
-            Default::default(),
-        )))
+        Scratch(MemBuffer::new(
+            llt::factor::cholesky_in_place_scratch::<f64>(NQ, Par::Seq, Default::default()),
+        ))
     }
 }
 

@@ -25,7 +25,11 @@ fn mass_matrix_is_symmetric_positive_definite() {
         assert_relative_eq!(d, d.transpose(), epsilon = 0.0);
         // Positive definite: smallest eigenvalue (nalgebra, an independent solver) > 0.
         let eig = d.symmetric_eigen().eigenvalues;
-        assert!(eig.min() > 1e-6, "min eigenvalue {} at q = {q:?}", eig.min());
+        assert!(
+            eig.min() > 1e-6,
+            "min eigenvalue {} at q = {q:?}",
+            eig.min()
+        );
         // Translational block is the total mass (closed form).
         assert_relative_eq!(d[(0, 0)], model.total_mass_kg, max_relative = 1e-14);
         assert_relative_eq!(d[(1, 1)], model.total_mass_kg, max_relative = 1e-14);
@@ -120,7 +124,12 @@ fn point_kinematics_of_heel_and_toe_match_finite_differences() {
     for _ in 0..30 {
         let q = random_q(&mut r);
         let qd = random_qd(&mut r);
-        for body in [Body::RightFoot, Body::LeftFoot, Body::Trunk, Body::LeftShank] {
+        for body in [
+            Body::RightFoot,
+            Body::LeftFoot,
+            Body::Trunk,
+            Body::LeftShank,
+        ] {
             for local in [model.heel_m, model.toe_m] {
                 kinematics(&model, &mut data, &q, &qd);
                 let p = point_position(&model, &data, body, local);

@@ -4,7 +4,8 @@
 
 use crate::error::GaitError;
 use crate::events::Stride;
-use crate::table::interpolate_linear;
+use crate::deriv::derivatives;
+use crate::table::{interpolate_hermite, interpolate_linear};
 
 /// Points of a normalised cycle (0, 1, …, 100 %).
 pub const CYCLE_POINTS: usize = 101;
@@ -35,6 +36,36 @@ pub fn normalise_interval(time: &[f64], x: &[f64], start_s: f64, end_s: f64, poi
             interpolate_linear(time, x, start_s + u * (end_s - start_s))
         })
         .collect()
+}
+
+/// One interval resampled smoothly: `x` is low-passed at `cutoff_hz` (zero lag) and
+/// interpolated by cubic Hermite with its filtered derivative, so the normalised curve has
+/// no slope kinks at the original samples (a spline through it then gives smooth q̇, q̈).
+pub fn normalise_interval_smooth(
+    time: &[f64],
+    x: &[f64],
+    cutoff_hz: f64,
+    start_s: f64,
+    end_s: f64,
+    points: usize,
+) -> Result<Vec<f64>, GaitError> {
+    let n = time.len();
+    if n < 4 {
+        return Err(GaitError::TooFewRows {
+            origin: "signal".into(),
+            what: "smooth normalisation".into(),
+            needed: 4,
+            found: n,
+        });
+    }
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let d = derivatives(x, dt, cutoff_hz)?;
+    Ok((0..points)
+        .map(|k| {
+            let u = k as f64 / (points.max(2) - 1) as f64;
+            interpolate_hermite(time, &d.q, &d.qd, start_s + u * (end_s - start_s))
+        })
+        .collect())
 }
 
 /// Strides that lie inside the record `[time[0], time[last]]`.

@@ -44,7 +44,10 @@ mod storage;
 mod table;
 
 pub use csv::{csv_string, parse_csv, read_csv, write_csv};
-pub use cycle::{CYCLE_POINTS, MeanCycle, mean_cycle, mean_sd_of, normalise_interval, strides_within};
+pub use cycle::{
+    CYCLE_POINTS, MeanCycle, mean_cycle, mean_sd_of, normalise_interval, normalise_interval_smooth,
+    strides_within,
+};
 pub use deriv::{Derivatives, central_difference, derivatives, derivatives_into};
 pub use error::GaitError;
 pub use events::{
@@ -68,7 +71,7 @@ pub use storage::{
     DegreesPolicy, ReadOptions, WriteOptions, parse_storage, read_storage, storage_string,
     write_storage,
 };
-pub use table::{Column, ColumnKind, Table, interpolate_linear};
+pub use table::{Column, ColumnKind, Table, interpolate_hermite, interpolate_linear};
 
 /// Minimum contact or flight duration (s) kept by [`events_from_force`] in the defaults.
 pub const DEFAULT_MIN_PHASE_S: f64 = 0.05;

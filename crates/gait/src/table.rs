@@ -261,6 +261,30 @@ pub fn interpolate_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     ys[i] + u * (ys[i + 1] - ys[i])
 }
 
+/// Cubic Hermite interpolation of `(xs, ys)` with slopes `dys` at `x` (clamped outside):
+/// C¹, exact for cubics when the slopes are exact (used to resample filtered data whose
+/// derivatives are known, so resampled curves carry no kinks at the original samples).
+pub fn interpolate_hermite(xs: &[f64], ys: &[f64], dys: &[f64], x: f64) -> f64 {
+    let n = xs.len().min(ys.len()).min(dys.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let i = xs[..n].partition_point(|&v| v <= x).saturating_sub(1);
+    let h = xs[i + 1] - xs[i];
+    let u = (x - xs[i]) / h;
+    let (u2, u3) = (u * u, u * u * u);
+    (2.0 * u3 - 3.0 * u2 + 1.0) * ys[i]
+        + (u3 - 2.0 * u2 + u) * h * dys[i]
+        + (-2.0 * u3 + 3.0 * u2) * ys[i + 1]
+        + (u3 - u2) * h * dys[i + 1]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -292,5 +316,18 @@ mod tests {
         approx::assert_relative_eq!(interpolate_linear(&xs, &ys, 2.0), 1.0);
         approx::assert_relative_eq!(interpolate_linear(&xs, &ys, -1.0), 0.0);
         approx::assert_relative_eq!(interpolate_linear(&xs, &ys, 9.0), 0.0);
+    }
+
+    #[test]
+    fn hermite_is_exact_for_a_cubic() {
+        let f = |x: f64| 0.5 * x * x * x - x * x + 2.0;
+        let df = |x: f64| 1.5 * x * x - 2.0 * x;
+        let xs = [0.0, 0.7, 1.5, 2.0];
+        let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+        let ds: Vec<f64> = xs.iter().map(|&x| df(x)).collect();
+        for k in 0..20 {
+            let x = 0.1 * k as f64;
+            approx::assert_relative_eq!(interpolate_hermite(&xs, &ys, &ds, x), f(x), epsilon = 1e-12);
+        }
     }
 }

@@ -150,7 +150,7 @@ impl Chain {
     #[inline]
     pub fn link(&self, i: usize, qi: f64) -> Pose {
         let j = &self.joints[i];
-        let (st, ct) = (qi + j.offset).sin_cos();
+        let (st, ct) = crate::trig::sin_cos(qi + j.offset);
         link_transform_cs(self.convention, j.a, j.ca, j.sa, j.d, ct, st)
     }
 
@@ -161,30 +161,71 @@ impl Chain {
     }
 
     /// Pose of the end frame, without checks (hot loops; `q.len()` must equal `dof()`).
+    ///
+    /// The product is expanded per convention instead of multiplying 3×3 matrices: for
+    /// modified DH `R ← R·Rx(α)·Rz(θ)`, `p ← p + a·R₀ + d·(R·Rx(α))₂`; for standard DH
+    /// `R ← R·Rz(θ)·Rx(α)`, `p ← p + d·R₂ + a·(R·Rz(θ))₀` (Rₖ: column k). Tested equal to the
+    /// plain product of link transforms.
     #[inline]
     pub fn fk_unchecked(&self, q: &[f64]) -> Pose {
-        let mut t = Pose::IDENTITY;
-        for (i, &qi) in q.iter().enumerate().take(self.joints.len()) {
-            t = t.compose(&self.link(i, qi));
+        let (r, p) = self.product(q);
+        Pose {
+            rotation: nalgebra::Matrix3::from_columns(&[
+                nalgebra::Vector3::from(r[0]),
+                nalgebra::Vector3::from(r[1]),
+                nalgebra::Vector3::from(r[2]),
+            ]),
+            translation: nalgebra::Vector3::from(p),
         }
-        t
     }
 
-    /// Position of the end frame only, without checks (cheaper than [`Chain::fk_unchecked`]:
-    /// the last rotation product is skipped).
+    /// Position of the end frame only, without checks.
     #[inline]
     pub fn end_position_unchecked(&self, q: &[f64]) -> [f64; 3] {
-        let n = self.joints.len().min(q.len());
-        if n == 0 {
-            return [0.0; 3];
+        self.product(q).1
+    }
+
+    /// Columns of R and p of the end frame.
+    #[inline]
+    fn product(&self, q: &[f64]) -> ([[f64; 3]; 3], [f64; 3]) {
+        #[inline]
+        fn lin(a: f64, x: &[f64; 3], b: f64, y: &[f64; 3]) -> [f64; 3] {
+            [a * x[0] + b * y[0], a * x[1] + b * y[1], a * x[2] + b * y[2]]
         }
-        let mut t = Pose::IDENTITY;
-        for (i, &qi) in q.iter().enumerate().take(n - 1) {
-            t = t.compose(&self.link(i, qi));
+        let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut p = [0.0f64; 3];
+        for (&qi, j) in q.iter().zip(&self.joints) {
+            let (st, ct) = crate::trig::sin_cos(qi + j.offset);
+            match self.convention {
+                Convention::Modified => {
+                    for k in 0..3 {
+                        p[k] += j.a * r[0][k];
+                    }
+                    let c1 = lin(j.ca, &r[1], j.sa, &r[2]);
+                    let c2 = lin(-j.sa, &r[1], j.ca, &r[2]);
+                    for k in 0..3 {
+                        p[k] += j.d * c2[k];
+                    }
+                    let c0 = lin(ct, &r[0], st, &c1);
+                    let c1 = lin(-st, &r[0], ct, &c1);
+                    r = [c0, c1, c2];
+                }
+                Convention::Standard => {
+                    for k in 0..3 {
+                        p[k] += j.d * r[2][k];
+                    }
+                    let c0 = lin(ct, &r[0], st, &r[1]);
+                    let c1 = lin(-st, &r[0], ct, &r[1]);
+                    for k in 0..3 {
+                        p[k] += j.a * c0[k];
+                    }
+                    let n1 = lin(j.ca, &c1, j.sa, &r[2]);
+                    let n2 = lin(-j.sa, &c1, j.ca, &r[2]);
+                    r = [c0, n1, n2];
+                }
+            }
         }
-        let last = self.link(n - 1, q[n - 1]);
-        let p = t.rotation * last.translation + t.translation;
-        [p.x, p.y, p.z]
+        (r, p)
     }
 
     /// Poses of every frame {1}…{n} in the base frame, written into `out` (length n).

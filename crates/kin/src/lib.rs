@@ -15,6 +15,7 @@ pub mod dh;
 pub mod error;
 pub mod jacobian;
 pub mod pose;
+pub mod trig;
 pub mod workspace;
 
 pub use chain::{Chain, LimitViolation};

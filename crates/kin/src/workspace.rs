@@ -52,10 +52,11 @@ pub struct Workspace {
     pub points: Vec<[f64; 3]>,
 }
 
-/// A uniform number in [0, 1) from 53 random bits.
+/// A uniform number in (0, 1) from 32 random bits (resolution 2.3e-10 of the joint range,
+/// far below any mechanical tolerance; half the cost of 53 bits).
 #[inline]
 fn uniform(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    (f64::from(rng.next_u32()) + 0.5) * (1.0 / 4_294_967_296.0)
 }
 
 /// Fills `out` with the end positions of chunk `c` of the sample sequence.
@@ -134,15 +135,12 @@ pub fn sample_workspace(chain: &Chain, cfg: &WorkspaceConfig) -> Result<Workspac
 
 /// Number of distinct voxels of edge `voxel` that hold at least one point.
 pub fn occupied_voxels(points: &[[f64; 3]], voxel: f64) -> usize {
-    let mut keys: Vec<(i64, i64, i64)> = points
+    // Pack the three voxel indices (offset to be non-negative, 21 bits each) into one u64.
+    let inv = 1.0 / voxel;
+    let key = |v: f64| (((v * inv).floor() as i64).clamp(-(1 << 20), (1 << 20) - 1) + (1 << 20)) as u64;
+    let mut keys: Vec<u64> = points
         .par_iter()
-        .map(|p| {
-            (
-                (p[0] / voxel).floor() as i64,
-                (p[1] / voxel).floor() as i64,
-                (p[2] / voxel).floor() as i64,
-            )
-        })
+        .map(|p| (key(p[0]) << 42) | (key(p[1]) << 21) | key(p[2]))
         .collect();
     keys.par_sort_unstable();
     keys.dedup();

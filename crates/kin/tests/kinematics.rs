@@ -181,3 +181,27 @@ fn bad_joint_values_are_errors() {
     assert!(matches!(chain.fk(&q), Err(KinError::NonFinite { index: 2, .. })));
     assert!(geometric_jacobian(&chain, &[FRAC_PI_2]).is_err());
 }
+
+/// The expanded product of `fk_unchecked` equals the plain product of link transforms
+/// (std `sin_cos`, 3×3 multiplications) in both conventions, to 1e-14.
+#[test]
+fn expanded_fk_equals_plain_product() {
+    let robot = biped_model::Robot::default_robot().expect("default robot");
+    let mut desc = robot.leg_chain.clone();
+    for conv in [DhConvention::Modified, DhConvention::Standard] {
+        desc.convention = conv;
+        let chain = Chain::new(&desc);
+        for s in 0..50 {
+            let q: Vec<f64> = (0..7).map(|i| ((s * 7 + i) as f64 * 0.7931).sin() * 3.0).collect();
+            let mut t = biped_kin::Pose::IDENTITY;
+            for (jd, &qi) in desc.joints.iter().zip(&q) {
+                t = t.compose(&biped_kin::link_transform(conv, jd.a, jd.alpha_rad, jd.d, qi + jd.offset_rad));
+            }
+            let f = chain.fk_unchecked(&q);
+            assert_relative_eq!(f.rotation, t.rotation, epsilon = 1e-14);
+            assert_relative_eq!(f.translation, t.translation, epsilon = 1e-14);
+            let p = chain.end_position_unchecked(&q);
+            assert_relative_eq!(p[0], t.translation.x, epsilon = 1e-14);
+        }
+    }
+}

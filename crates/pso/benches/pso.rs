@@ -1,6 +1,7 @@
 //! Speed of the swarm: its own overhead per particle update (`tell` with precomputed costs,
 //! report Table 4.1's m = 100, D = 12), and parallel evaluation of an expensive cost
-//! (≈ 1 ms per particle, a calibrated busy loop) on explicit rayon pools of 1 and 2 threads.
+//! (≈ 1 ms per particle, a calibrated busy loop) on explicit rayon pools of 1 and 2 threads;
+//! and the whole `minimize` loop with a trivial cost (swarm update plus rayon dispatch).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -17,19 +18,35 @@ fn expensive(x: &[f64], work: u64) -> f64 {
     s + x.iter().map(|v| v * v).sum::<f64>()
 }
 
-/// Loop count that makes [`expensive`] take about `target` on this machine.
+/// Loop count that makes [`expensive`] take about `target` on this machine: the fastest of
+/// five timings of a 20-evaluation batch (the machine is shared; the minimum is the
+/// uncontended speed).
 fn calibrate(target: Duration) -> u64 {
     let x = [0.5; 12];
-    let mut work = 10_000u64;
-    loop {
-        let t = Instant::now();
-        black_box(expensive(black_box(&x), work));
-        let dt = t.elapsed();
-        if dt > Duration::from_millis(20) {
-            return (work as f64 * target.as_secs_f64() / dt.as_secs_f64()) as u64;
-        }
-        work *= 2;
-    }
+    let probe = 20_000u64;
+    let per_eval = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..20 {
+                black_box(expensive(black_box(&x), probe));
+            }
+            t.elapsed() / 20
+        })
+        .min()
+        .unwrap_or(Duration::from_micros(100));
+    (probe as f64 * target.as_secs_f64() / per_eval.as_secs_f64().max(1e-9)) as u64
+}
+
+/// Fastest of five timings of one evaluation.
+fn time_one(work: u64) -> Duration {
+    (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(expensive(black_box(&[0.5; 12]), work));
+            t.elapsed()
+        })
+        .min()
+        .unwrap_or_default()
 }
 
 fn overhead(c: &mut Criterion) {
@@ -37,7 +54,10 @@ fn overhead(c: &mut Criterion) {
     for variant in [Variant::Report, Variant::Constriction] {
         let m = 100;
         let bounds = Bounds::uniform(12, 0.0, 120.0).expect("valid bounds");
-        let cfg = variant.config().with_particles(m).with_max_iters(usize::MAX);
+        let cfg = variant
+            .config()
+            .with_particles(m)
+            .with_max_iters(usize::MAX);
         let costs: Vec<f64> = (0..m).map(|i| ((i * 37) % 101) as f64).collect();
         g.throughput(Throughput::Elements(m as u64));
         g.bench_function(BenchmarkId::new("tell_100x12", variant.name()), |b| {
@@ -53,9 +73,10 @@ fn overhead(c: &mut Criterion) {
 
 fn parallel(c: &mut Criterion) {
     let work = calibrate(Duration::from_millis(1));
-    let t = Instant::now();
-    black_box(expensive(black_box(&[0.5; 12]), work));
-    eprintln!("expensive cost: {work} loop iterations, {:?} per evaluation", t.elapsed());
+    eprintln!(
+        "expensive cost: {work} loop iterations, {:?} per evaluation (fastest of 5)",
+        time_one(work)
+    );
     let (m, iters) = (24, 4);
     let bounds = Bounds::uniform(12, -5.0, 5.0).expect("valid bounds");
     let cfg = Variant::Constriction
@@ -71,17 +92,48 @@ fn parallel(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .expect("thread pool");
-        g.bench_function(BenchmarkId::new("minimize_24x4", format!("{threads}t")), |b| {
-            b.iter(|| {
-                pool.install(|| {
-                    minimize(|x| expensive(x, work), bounds.clone(), cfg.clone())
-                        .expect("valid run")
-                })
-            });
-        });
+        g.bench_function(
+            BenchmarkId::new("minimize_24x4", format!("{threads}t")),
+            |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        minimize(|x| expensive(x, work), bounds.clone(), cfg.clone())
+                            .expect("valid run")
+                    })
+                });
+            },
+        );
     }
     g.finish();
 }
 
-criterion_group!(benches, overhead, parallel);
+fn dispatch(c: &mut Criterion) {
+    // Whole minimize loop with a trivial cost (12-D sphere): swarm update plus rayon dispatch.
+    let f = biped_pso::TestFunction::Sphere;
+    let bounds = f.bounds(12).expect("valid bounds");
+    let cfg = Variant::Constriction
+        .config()
+        .with_particles(100)
+        .with_max_iters(10);
+    let mut g = c.benchmark_group("minimize_cheap_cost");
+    g.throughput(Throughput::Elements(100 * 10));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        g.bench_function(
+            BenchmarkId::new("sphere_100x12x10", format!("{threads}t")),
+            |b| {
+                b.iter(|| {
+                    pool.install(|| minimize(|x| f.eval(x), bounds.clone(), cfg.clone()))
+                        .expect("valid run")
+                });
+            },
+        );
+    }
+    g.finish();
+}
+
+criterion_group!(benches, overhead, dispatch, parallel);
 criterion_main!(benches);

@@ -70,8 +70,7 @@ impl Bounds {
     /// Whether `x` lies inside the box (inclusive).
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.dim()
-            && x
-                .iter()
+            && x.iter()
                 .zip(self.lo.iter().zip(&self.hi))
                 .all(|(&v, (&l, &h))| v >= l && v <= h)
     }
@@ -140,7 +139,13 @@ mod tests {
     fn reflect_mirrors_at_each_wall() {
         // Hand-computed images in [0, 10] by bouncing between the walls: 12 → 8; −3 → 3;
         // 27 → 10 − 17 = −7 → 7; 23 → 10 − 13 = −3 → 3; −13 → 13 → 10 − 3 = 7.
-        for (x0, want) in [(12.0, 8.0), (-3.0, 3.0), (27.0, 7.0), (23.0, 3.0), (-13.0, 7.0)] {
+        for (x0, want) in [
+            (12.0, 8.0),
+            (-3.0, 3.0),
+            (27.0, 7.0),
+            (23.0, 3.0),
+            (-13.0, 7.0),
+        ] {
             let (mut x, mut v) = (x0, 1.5);
             assert!(confine(Boundary::Reflect, &mut x, &mut v, 0.0, 10.0));
             assert_relative_eq!(x, want, epsilon = 1e-12);
@@ -157,14 +162,28 @@ mod tests {
         confine(Boundary::ClipResetVelocity, &mut x, &mut v, 0.0, 10.0);
         assert_eq!((x, v), (0.0, 2.0));
         let (mut x, mut v) = (5.0, -4.0);
-        assert!(!confine(Boundary::ClipResetVelocity, &mut x, &mut v, 0.0, 10.0));
+        assert!(!confine(
+            Boundary::ClipResetVelocity,
+            &mut x,
+            &mut v,
+            0.0,
+            10.0
+        ));
         assert_eq!((x, v), (5.0, -4.0));
     }
 
     #[test]
     fn non_finite_positions_land_on_a_bound() {
-        for rule in [Boundary::Clip, Boundary::Reflect, Boundary::ClipResetVelocity] {
-            for (x0, want) in [(f64::INFINITY, 10.0), (f64::NEG_INFINITY, 0.0), (f64::NAN, 0.0)] {
+        for rule in [
+            Boundary::Clip,
+            Boundary::Reflect,
+            Boundary::ClipResetVelocity,
+        ] {
+            for (x0, want) in [
+                (f64::INFINITY, 10.0),
+                (f64::NEG_INFINITY, 0.0),
+                (f64::NAN, 0.0),
+            ] {
                 let (mut x, mut v) = (x0, 1.0);
                 confine(rule, &mut x, &mut v, 0.0, 10.0);
                 assert_eq!(x, want);
@@ -178,7 +197,10 @@ mod tests {
         assert_eq!(Bounds::new(vec![], vec![]), Err(PsoError::EmptyBounds));
         assert_eq!(
             Bounds::new(vec![0.0], vec![1.0, 2.0]),
-            Err(PsoError::BoundsLengthMismatch { lo_len: 1, hi_len: 2 })
+            Err(PsoError::BoundsLengthMismatch {
+                lo_len: 1,
+                hi_len: 2
+            })
         );
         assert!(matches!(
             Bounds::new(vec![0.0, 3.0], vec![1.0, 2.0]),

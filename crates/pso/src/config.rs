@@ -14,8 +14,9 @@ use crate::{Boundary, PsoError};
 pub enum Inertia {
     /// The same `w` at every iteration.
     Constant(f64),
-    /// `w` decreasing linearly from `start` (first move) to `end` (move after the last
-    /// budgeted iteration): Shi & Eberhart (1999).
+    /// `w(k) = start + (end − start)·k/(n − 1)` for the move after 0-based iteration k of a
+    /// budget of n iterations (Shi & Eberhart 1999: 0.9 → 0.4 over the run); the last move,
+    /// after iteration n − 2, uses a `w` one step short of `end`.
     Linear {
         /// `w` for the first velocity update.
         start: f64,

@@ -12,7 +12,9 @@ pub enum PsoError {
     #[error("bounds: empty (0 dimensions); give at least one (lo, hi) pair")]
     EmptyBounds,
     /// Lower and upper bound vectors differ in length.
-    #[error("bounds: {lo_len} lower bounds but {hi_len} upper bounds; they must have the same length")]
+    #[error(
+        "bounds: {lo_len} lower bounds but {hi_len} upper bounds; they must have the same length"
+    )]
     BoundsLengthMismatch {
         /// Number of lower bounds.
         lo_len: usize,

@@ -205,7 +205,9 @@ impl FromStr for TestFunction {
         TestFunction::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| PsoError::UnknownFunction { name: s.to_string() })
+            .ok_or_else(|| PsoError::UnknownFunction {
+                name: s.to_string(),
+            })
     }
 }
 
@@ -236,7 +238,11 @@ mod tests {
             let dim = if f == TestFunction::Himmelblau { 2 } else { 5 };
             let opt = f.optimum(dim).expect("valid dim");
             for m in &opt.minimizers {
-                let tol = if f == TestFunction::StyblinskiTang { 1e-4 } else { 1e-9 };
+                let tol = if f == TestFunction::StyblinskiTang {
+                    1e-4
+                } else {
+                    1e-9
+                };
                 assert_relative_eq!(f.eval(m), opt.cost, epsilon = tol);
                 for g in grad(f, m) {
                     assert!(g.abs() < 2e-4, "{f}: gradient {g} at {m:?}");
@@ -256,7 +262,11 @@ mod tests {
             x -= (2.0 * x.powi(3) - 16.0 * x + 2.5) / (6.0 * x * x - 16.0);
         }
         assert_relative_eq!(x, STYBLINSKI_TANG_ARGMIN, epsilon = 1e-6);
-        assert_relative_eq!(styblinski_tang(&[x]), STYBLINSKI_TANG_MIN_PER_DIM, epsilon = 1e-5);
+        assert_relative_eq!(
+            styblinski_tang(&[x]),
+            STYBLINSKI_TANG_MIN_PER_DIM,
+            epsilon = 1e-5
+        );
     }
 
     #[test]
@@ -271,6 +281,9 @@ mod tests {
             TestFunction::Himmelblau.bounds(3),
             Err(PsoError::FunctionDimension { dim: 3, .. })
         ));
-        assert!(matches!("booth".parse::<TestFunction>(), Err(PsoError::UnknownFunction { .. })));
+        assert!(matches!(
+            "booth".parse::<TestFunction>(),
+            Err(PsoError::UnknownFunction { .. })
+        ));
     }
 }

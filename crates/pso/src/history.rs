@@ -15,7 +15,7 @@ pub struct Rows<'a> {
 impl<'a> Rows<'a> {
     /// Wraps `data` (length a multiple of `dim`, `dim ≥ 1`).
     pub(crate) fn new(data: &'a [f64], dim: usize) -> Self {
-        debug_assert!(dim > 0 && data.len() % dim == 0);
+        debug_assert!(dim > 0 && data.len().is_multiple_of(dim));
         Rows { data, dim }
     }
 

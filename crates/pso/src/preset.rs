@@ -159,7 +159,9 @@ impl FromStr for Variant {
         Variant::ALL
             .into_iter()
             .find(|v| v.name() == s)
-            .ok_or_else(|| PsoError::UnknownVariant { name: s.to_string() })
+            .ok_or_else(|| PsoError::UnknownVariant {
+                name: s.to_string(),
+            })
     }
 }
 
@@ -174,7 +176,10 @@ mod tests {
         let r = Variant::Report.config();
         assert_eq!((r.particles, r.max_iters), (100, 50));
         assert_eq!((r.inertia, r.c1, r.c2), (Inertia::Constant(1.0), 2.0, 2.0));
-        assert_eq!((r.update, r.boundary, r.velocity_limit), (UpdateForm::Printed, Boundary::Clip, None));
+        assert_eq!(
+            (r.update, r.boundary, r.velocity_limit),
+            (UpdateForm::Printed, Boundary::Clip, None)
+        );
         // Clerc & Kennedy (2002): χ = 2/|2 − φ − √(φ² − 4φ)| with φ = 4.1, c = χ·φ/2.
         let phi: f64 = 4.1;
         let chi = 2.0 / (2.0 - phi - (phi * phi - 4.0 * phi).sqrt()).abs();
@@ -194,6 +199,9 @@ mod tests {
             v.config().validate().expect("every preset is valid");
             assert_eq!(v.name().parse::<Variant>(), Ok(v));
         }
-        assert!(matches!("pso".parse::<Variant>(), Err(PsoError::UnknownVariant { .. })));
+        assert!(matches!(
+            "pso".parse::<Variant>(),
+            Err(PsoError::UnknownVariant { .. })
+        ));
     }
 }

@@ -216,7 +216,11 @@ impl Swarm {
             iteration: self.iteration,
             best_cost: self.gbest_cost,
             iteration_best_cost: it_best,
-            mean_cost: if n_finite > 0 { sum / n_finite as f64 } else { f64::NAN },
+            mean_cost: if n_finite > 0 {
+                sum / n_finite as f64
+            } else {
+                f64::NAN
+            },
             nonfinite: bad,
             best_x: self.best_position().to_vec(),
             positions: self.config.record_positions.then(|| self.x.clone()),

@@ -14,7 +14,10 @@ fn sphere_bounds(d: usize) -> Bounds {
 
 #[test]
 fn tell_updates_personal_and_global_bests() {
-    let cfg = Variant::Constriction.config().with_particles(3).with_seed(1);
+    let cfg = Variant::Constriction
+        .config()
+        .with_particles(3)
+        .with_seed(1);
     let mut s = Swarm::new(sphere_bounds(2), cfg).expect("valid");
     let x0 = s.ask().to_vecs();
     s.tell(&[5.0, 2.0, f64::NAN]).expect("tell");
@@ -83,12 +86,19 @@ fn printed_form_moves_by_the_old_velocity() {
 
 #[test]
 fn every_boundary_rule_keeps_particles_in_the_box() {
-    for boundary in [Boundary::Clip, Boundary::Reflect, Boundary::ClipResetVelocity] {
+    for boundary in [
+        Boundary::Clip,
+        Boundary::Reflect,
+        Boundary::ClipResetVelocity,
+    ] {
         for update in [UpdateForm::Standard, UpdateForm::Printed] {
             let cfg = Config {
                 boundary,
                 update,
-                ..Variant::Report.config().with_particles(20).with_max_iters(100)
+                ..Variant::Report
+                    .config()
+                    .with_particles(20)
+                    .with_max_iters(100)
             };
             let b = Bounds::new(vec![0.0, -1.0, 10.0], vec![120.0, 1.0, 11.0]).expect("valid");
             let mut s = Swarm::new(b.clone(), cfg).expect("valid");
@@ -106,7 +116,10 @@ fn every_boundary_rule_keeps_particles_in_the_box() {
 
 #[test]
 fn velocity_limit_is_a_fraction_of_each_range() {
-    let cfg = Variant::KennedyEberhart.config().with_particles(10).with_max_iters(50);
+    let cfg = Variant::KennedyEberhart
+        .config()
+        .with_particles(10)
+        .with_max_iters(50);
     let b = Bounds::new(vec![0.0, -1.0], vec![120.0, 1.0]).expect("valid");
     let mut s = Swarm::new(b, cfg).expect("valid");
     assert_eq!(s.velocity_limit(), Some([24.0, 0.4].as_slice())); // 0.2 · (120, 2)
@@ -141,7 +154,10 @@ fn stopping_rules() {
     let cfg = Variant::Spso2011.config().with_max_iters(3);
     let mut s = Swarm::new(sphere_bounds(2), cfg).expect("valid");
     let out = biped_pso::run(&mut s, |x| f.eval(x)).expect("run");
-    assert_eq!((out.stop_reason, out.iterations, out.evaluations), (StopReason::Budget, 3, 120));
+    assert_eq!(
+        (out.stop_reason, out.iterations, out.evaluations),
+        (StopReason::Budget, 3, 120)
+    );
     assert!(matches!(
         s.tell(&[0.0; 40]),
         Err(biped_pso::PsoError::Finished {
@@ -153,7 +169,11 @@ fn stopping_rules() {
 #[test]
 fn warm_start_places_the_first_particles() {
     let f = TestFunction::Sphere;
-    let cfg = Variant::Constriction.config().with_particles(5).with_max_iters(1).with_seed(9);
+    let cfg = Variant::Constriction
+        .config()
+        .with_particles(5)
+        .with_max_iters(1)
+        .with_seed(9);
     let cold = Swarm::new(sphere_bounds(3), cfg.clone()).expect("valid");
     let starts = [vec![0.0, 0.0, 0.0], vec![1.0, -1.0, 0.5]];
     let mut warm = Swarm::with_warm_start(sphere_bounds(3), cfg, &starts).expect("valid");
@@ -201,7 +221,10 @@ fn per_worker_state_is_reused_and_results_match() {
 
 #[test]
 fn nan_and_infinite_costs_are_worst_and_counted() {
-    let cfg = Variant::Constriction.config().with_max_iters(30).with_seed(4);
+    let cfg = Variant::Constriction
+        .config()
+        .with_max_iters(30)
+        .with_seed(4);
     // Costs are NaN in the left half-space and +∞ on a strip: never chosen as best.
     let cost = |x: &[f64]| {
         if x[0] < 0.0 {

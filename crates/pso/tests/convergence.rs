@@ -11,7 +11,11 @@ use biped_pso::{
 };
 
 fn solve(v: Variant, f: TestFunction, dim: usize, m: usize, n: usize, seed: u64) -> Outcome {
-    let cfg = v.config().with_particles(m).with_max_iters(n).with_seed(seed);
+    let cfg = v
+        .config()
+        .with_particles(m)
+        .with_max_iters(n)
+        .with_seed(seed);
     minimize(|x| f.eval(x), f.bounds(dim).expect("valid dim"), cfg).expect("valid run")
 }
 
@@ -85,7 +89,11 @@ fn himmelblau_reaches_one_of_its_four_minima() {
             let near = opt.minimizers.iter().any(|m| {
                 (m[0] - out.best_x[0]).abs() < 1e-3 && (m[1] - out.best_x[1]).abs() < 1e-3
             });
-            assert!(near, "{v} seed {seed}: {:?} is at none of the minima", out.best_x);
+            assert!(
+                near,
+                "{v} seed {seed}: {:?} is at none of the minima",
+                out.best_x
+            );
         }
     }
 }
@@ -144,7 +152,8 @@ fn pyswarms_acceptance_rosenbrock() {
     };
     let bounds = biped_pso::Bounds::uniform(2, -10.0, 10.0).expect("valid");
     for seed in 0..5 {
-        let out = minimize(|x| f.eval(x), bounds.clone(), cfg.clone().with_seed(seed)).expect("run");
+        let out =
+            minimize(|x| f.eval(x), bounds.clone(), cfg.clone().with_seed(seed)).expect("run");
         assert!(out.best_cost <= 1e-8, "seed {seed}: cost {}", out.best_cost);
         for &x in &out.best_x {
             assert_abs_diff_eq!(x, 1.0, epsilon = 1e-8 + 1e-3);

@@ -24,7 +24,11 @@ fn bits(o: &Outcome) -> Vec<u64> {
 
 fn run(v: Variant, seed: u64) -> Outcome {
     let f = TestFunction::Rastrigin;
-    let mut cfg = v.config().with_particles(30).with_max_iters(60).with_seed(seed);
+    let mut cfg = v
+        .config()
+        .with_particles(30)
+        .with_max_iters(60)
+        .with_seed(seed);
     cfg.record_positions = true;
     minimize(|x| f.eval(x), f.bounds(6).expect("6-D"), cfg).expect("run")
 }
@@ -52,7 +56,11 @@ fn identical_across_runs_and_different_across_seeds() {
 fn sequential_ask_tell_equals_parallel_driver() {
     // The online scheme: particles evaluated one after another, in order.
     let f = TestFunction::Rastrigin;
-    let mut cfg = Variant::Constriction.config().with_particles(30).with_max_iters(60).with_seed(11);
+    let mut cfg = Variant::Constriction
+        .config()
+        .with_particles(30)
+        .with_max_iters(60)
+        .with_seed(11);
     cfg.record_positions = true;
     let mut s = Swarm::new(f.bounds(6).expect("6-D"), cfg).expect("valid");
     loop {

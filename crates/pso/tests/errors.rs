@@ -2,8 +2,7 @@
 //! what would be right.
 
 use biped_pso::{
-    Bounds, Config, Inertia, PsoError, Stall, Swarm, TestFunction, Variant, VelocityInit,
-    minimize,
+    Bounds, Config, Inertia, PsoError, Stall, Swarm, TestFunction, Variant, VelocityInit, minimize,
 };
 
 fn bounds() -> Bounds {
@@ -18,7 +17,14 @@ fn err(cfg: Config) -> PsoError {
 fn bad_bounds() {
     assert_eq!(Bounds::new(vec![], vec![]), Err(PsoError::EmptyBounds));
     let e = Bounds::new(vec![0.0, 2.0], vec![1.0, 1.0]).expect_err("inverted");
-    assert_eq!(e, PsoError::InvertedBounds { dim: 1, lo: 2.0, hi: 1.0 });
+    assert_eq!(
+        e,
+        PsoError::InvertedBounds {
+            dim: 1,
+            lo: 2.0,
+            hi: 1.0
+        }
+    );
     assert!(e.to_string().contains("dimension 1") && e.to_string().contains("inverted"));
     let e = Bounds::uniform(1, 3.0, 3.0).expect_err("empty");
     assert!(e.to_string().contains("empty interval"), "{e}");
@@ -28,7 +34,10 @@ fn bad_bounds() {
     ));
     assert!(matches!(
         Bounds::new(vec![0.0], vec![]),
-        Err(PsoError::BoundsLengthMismatch { lo_len: 1, hi_len: 0 })
+        Err(PsoError::BoundsLengthMismatch {
+            lo_len: 1,
+            hi_len: 0
+        })
     ));
 }
 
@@ -37,17 +46,86 @@ fn bad_configuration() {
     let base = Variant::Constriction.config();
     assert_eq!(err(base.clone().with_particles(0)), PsoError::ZeroParticles);
     let cases: Vec<(Config, &str)> = vec![
-        (Config { inertia: Inertia::Constant(f64::NAN), ..base.clone() }, "inertia"),
-        (Config { inertia: Inertia::Linear { start: 0.9, end: f64::INFINITY }, ..base.clone() }, "inertia.end"),
-        (Config { c1: -1.0, ..base.clone() }, "c1"),
-        (Config { c2: f64::NAN, ..base.clone() }, "c2"),
-        (Config { velocity_limit: Some(0.0), ..base.clone() }, "velocity_limit"),
-        (Config { velocity_limit: Some(f64::NAN), ..base.clone() }, "velocity_limit"),
-        (Config { velocity_init: VelocityInit::Uniform(-0.1), ..base.clone() }, "velocity_init"),
+        (
+            Config {
+                inertia: Inertia::Constant(f64::NAN),
+                ..base.clone()
+            },
+            "inertia",
+        ),
+        (
+            Config {
+                inertia: Inertia::Linear {
+                    start: 0.9,
+                    end: f64::INFINITY,
+                },
+                ..base.clone()
+            },
+            "inertia.end",
+        ),
+        (
+            Config {
+                c1: -1.0,
+                ..base.clone()
+            },
+            "c1",
+        ),
+        (
+            Config {
+                c2: f64::NAN,
+                ..base.clone()
+            },
+            "c2",
+        ),
+        (
+            Config {
+                velocity_limit: Some(0.0),
+                ..base.clone()
+            },
+            "velocity_limit",
+        ),
+        (
+            Config {
+                velocity_limit: Some(f64::NAN),
+                ..base.clone()
+            },
+            "velocity_limit",
+        ),
+        (
+            Config {
+                velocity_init: VelocityInit::Uniform(-0.1),
+                ..base.clone()
+            },
+            "velocity_init",
+        ),
         (base.clone().with_max_iters(0), "max_iters"),
-        (Config { target_cost: Some(f64::NAN), ..base.clone() }, "target_cost"),
-        (Config { stall: Some(Stall { iterations: 0, tolerance: 0.0 }), ..base.clone() }, "stall.iterations"),
-        (Config { stall: Some(Stall { iterations: 3, tolerance: -1.0 }), ..base.clone() }, "stall.tolerance"),
+        (
+            Config {
+                target_cost: Some(f64::NAN),
+                ..base.clone()
+            },
+            "target_cost",
+        ),
+        (
+            Config {
+                stall: Some(Stall {
+                    iterations: 0,
+                    tolerance: 0.0,
+                }),
+                ..base.clone()
+            },
+            "stall.iterations",
+        ),
+        (
+            Config {
+                stall: Some(Stall {
+                    iterations: 3,
+                    tolerance: -1.0,
+                }),
+                ..base.clone()
+            },
+            "stall.tolerance",
+        ),
     ];
     for (cfg, field) in cases {
         match err(cfg) {
@@ -56,7 +134,15 @@ fn bad_configuration() {
         }
     }
     // minimize reports the same errors.
-    let e = minimize(|x| x[0], bounds(), Config { c1: f64::NAN, ..base }).expect_err("bad c1");
+    let e = minimize(
+        |x| x[0],
+        bounds(),
+        Config {
+            c1: f64::NAN,
+            ..base
+        },
+    )
+    .expect_err("bad c1");
     assert!(e.to_string().starts_with("c1: got NaN, expected"), "{e}");
 }
 
@@ -64,7 +150,13 @@ fn bad_configuration() {
 fn bad_tell() {
     let mut s = Swarm::new(bounds(), Variant::Spso2011.config()).expect("valid");
     let e = s.tell(&[1.0; 3]).expect_err("3 costs for 40 particles");
-    assert_eq!(e, PsoError::CostCountMismatch { got: 3, expected: 40 });
+    assert_eq!(
+        e,
+        PsoError::CostCountMismatch {
+            got: 3,
+            expected: 40
+        }
+    );
     assert!(e.to_string().contains("one per particle (40)"));
     // The failed tell changed nothing.
     assert_eq!((s.iteration(), s.evaluations()), (0, 0));
@@ -73,15 +165,45 @@ fn bad_tell() {
 #[test]
 fn bad_warm_start() {
     let cfg = Variant::Constriction.config().with_particles(2);
-    let e = Swarm::with_warm_start(bounds(), cfg.clone(), &vec![vec![0.0; 2]; 3]).expect_err("too many");
-    assert_eq!(e, PsoError::WarmStartTooMany { got: 3, particles: 2 });
+    let e = Swarm::with_warm_start(bounds(), cfg.clone(), &vec![vec![0.0; 2]; 3])
+        .expect_err("too many");
+    assert_eq!(
+        e,
+        PsoError::WarmStartTooMany {
+            got: 3,
+            particles: 2
+        }
+    );
     let e = Swarm::with_warm_start(bounds(), cfg.clone(), &[vec![0.0; 3]]).expect_err("dim");
-    assert_eq!(e, PsoError::WarmStartDimension { particle: 0, got: 3, expected: 2 });
+    assert_eq!(
+        e,
+        PsoError::WarmStartDimension {
+            particle: 0,
+            got: 3,
+            expected: 2
+        }
+    );
     let e = Swarm::with_warm_start(bounds(), cfg.clone(), &[vec![0.0, 0.0], vec![0.5, 1.5]])
         .expect_err("out of bounds");
-    assert_eq!(e, PsoError::WarmStartOutOfBounds { particle: 1, dim: 1, value: 1.5, lo: -1.0, hi: 1.0 });
+    assert_eq!(
+        e,
+        PsoError::WarmStartOutOfBounds {
+            particle: 1,
+            dim: 1,
+            value: 1.5,
+            lo: -1.0,
+            hi: 1.0
+        }
+    );
     let e = Swarm::with_warm_start(bounds(), cfg, &[vec![f64::NAN, 0.0]]).expect_err("NaN");
-    assert!(matches!(e, PsoError::WarmStartOutOfBounds { particle: 0, dim: 0, .. }));
+    assert!(matches!(
+        e,
+        PsoError::WarmStartOutOfBounds {
+            particle: 0,
+            dim: 0,
+            ..
+        }
+    ));
 }
 
 #[test]
@@ -92,7 +214,14 @@ fn bad_names_and_dimensions() {
     assert!(e.to_string().contains("styblinski-tang"), "{e}");
     assert_eq!(
         TestFunction::Rosenbrock.bounds(1),
-        Err(PsoError::FunctionDimension { function: "rosenbrock", dim: 1, expected: ">= 2" })
+        Err(PsoError::FunctionDimension {
+            function: "rosenbrock",
+            dim: 1,
+            expected: ">= 2"
+        })
     );
-    assert!(matches!(TestFunction::Sphere.bounds(0), Err(PsoError::FunctionDimension { .. })));
+    assert!(matches!(
+        TestFunction::Sphere.bounds(0),
+        Err(PsoError::FunctionDimension { .. })
+    ));
 }

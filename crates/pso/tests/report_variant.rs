@@ -6,9 +6,7 @@
 //! recurrence with a fixed attractor, whose linear stability is known in closed form,
 //! diverges for the report's constants and for the printed update form.
 
-use biped_pso::{
-    Bounds, Config, Swarm, TestFunction, UpdateForm, Variant, VelocityInit, minimize,
-};
+use biped_pso::{Bounds, Config, Swarm, TestFunction, UpdateForm, Variant, VelocityInit, minimize};
 
 #[test]
 fn report_preset_stalls_on_12d_sphere_where_constriction_converges() {
@@ -20,10 +18,17 @@ fn report_preset_stalls_on_12d_sphere_where_constriction_converges() {
         let cfg = Variant::Report.config().with_seed(seed).with_max_iters(300);
         let mut swarm = Swarm::new(bounds.clone(), cfg).expect("valid");
         let out = biped_pso::run(&mut swarm, |x| f.eval(x)).expect("run");
-        assert!(out.best_cost > 1.0, "seed {seed}: report preset reached {}", out.best_cost);
+        assert!(
+            out.best_cost > 1.0,
+            "seed {seed}: report preset reached {}",
+            out.best_cost
+        );
         // Stall: no improvement over the last 250 iterations.
         let h = out.history.best_costs();
-        assert_eq!(h[49], h[299], "seed {seed}: still improving after iteration 50");
+        assert_eq!(
+            h[49], h[299],
+            "seed {seed}: still improving after iteration 50"
+        );
         // Pinned: the box clip holds most coordinates on a face.
         let pinned = swarm
             .ask()
@@ -31,11 +36,22 @@ fn report_preset_stalls_on_12d_sphere_where_constriction_converges() {
             .iter()
             .filter(|x| x.abs() == 5.12)
             .count();
-        assert!(pinned * 2 > 12 * 100, "seed {seed}: only {pinned}/1200 at a bound");
+        assert!(
+            pinned * 2 > 12 * 100,
+            "seed {seed}: only {pinned}/1200 at a bound"
+        );
 
-        let cfg = Variant::Constriction.config().with_particles(100).with_seed(seed).with_max_iters(300);
+        let cfg = Variant::Constriction
+            .config()
+            .with_particles(100)
+            .with_seed(seed)
+            .with_max_iters(300);
         let out = minimize(|x| f.eval(x), bounds.clone(), cfg).expect("run");
-        assert!(out.best_cost < 1e-12, "seed {seed}: constriction {}", out.best_cost);
+        assert!(
+            out.best_cost < 1e-12,
+            "seed {seed}: constriction {}",
+            out.best_cost
+        );
     }
 }
 
@@ -44,9 +60,17 @@ fn velocity_limit_alone_does_not_fix_the_report_constants() {
     // Kennedy–Eberhart (w = 1, c = 2, |v| ≤ 0.2·range): no stall at the bounds, but after
     // 300 iterations still far above constriction (measured 0.76–1.24 at 500 iterations).
     let f = TestFunction::Sphere;
-    let cfg = Variant::KennedyEberhart.config().with_particles(100).with_seed(0).with_max_iters(300);
+    let cfg = Variant::KennedyEberhart
+        .config()
+        .with_particles(100)
+        .with_seed(0)
+        .with_max_iters(300);
     let out = minimize(|x| f.eval(x), f.bounds(12).expect("12-D"), cfg).expect("run");
-    assert!(out.best_cost > 1e-3 && out.best_cost < 20.0, "{}", out.best_cost);
+    assert!(
+        out.best_cost > 1e-3 && out.best_cost < 20.0,
+        "{}",
+        out.best_cost
+    );
 }
 
 /// Runs one particle whose personal and global best stay at the origin (the first cost is

@@ -80,6 +80,30 @@ pub struct HumanModel {
     pub options: HumanOptions,
     /// Coordinate names read from the joints.
     pub names: CoordinateNames,
+    /// Pelvis and torso apart, for the lumbar correction of the residuals.
+    pub trunk_parts: TrunkParts,
+}
+
+/// Pelvis and torso as separate bodies (hip-centre-relative, pelvis frame), so the base
+/// residuals can use the measured lumbar motion (`crate::lumbar`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrunkParts {
+    /// Pelvis mass, kg.
+    pub pelvis_mass_kg: f64,
+    /// Pelvis COM from the hip centre, pelvis frame, m.
+    pub pelvis_com_m: [f64; 2],
+    /// Pelvis Izz about its COM, kg·m².
+    pub pelvis_inertia_kgm2: f64,
+    /// Back joint from the hip centre, pelvis frame, m.
+    pub back_m: [f64; 2],
+    /// Torso mass, kg.
+    pub torso_mass_kg: f64,
+    /// Torso COM from the back joint, torso frame, m.
+    pub torso_com_m: [f64; 2],
+    /// Torso Izz about its COM, kg·m².
+    pub torso_inertia_kgm2: f64,
+    /// Lumbar coordinate name (`lumbar_extension`).
+    pub lumbar_name: String,
 }
 
 fn missing(m: &OsimModel, body: &str) -> SizingError {
@@ -198,13 +222,22 @@ impl HumanModel {
             return Err(joint_err(m, &hip_l.name, format!("the planar model needs both hip centres at one (x, y) in the pelvis: right {hp:?}, left {hl:?}")));
         }
         let back = planar_joint(m, "torso")?;
-        check_hinge(m, back)?;
         let b = sub(xy(back.parent.translation_m), rot(opt.lumbar_rad, xy(back.child.translation_m)));
         let torso_com = add(b, rot(opt.lumbar_rad, xy(torso.com_m)));
         let (trunk_m, trunk_c, trunk_i) = merge(&[
             (pelvis.mass_kg, sub(xy(pelvis.com_m), hp), pelvis.inertia_kgm2[2]),
             (torso.mass_kg, sub(torso_com, hp), torso.inertia_kgm2[2]),
         ]);
+        let trunk_parts = TrunkParts {
+            pelvis_mass_kg: pelvis.mass_kg,
+            pelvis_com_m: sub(xy(pelvis.com_m), hp),
+            pelvis_inertia_kgm2: pelvis.inertia_kgm2[2],
+            back_m: sub(xy(back.parent.translation_m), hp),
+            torso_mass_kg: torso.mass_kg,
+            torso_com_m: sub(xy(torso.com_m), xy(back.child.translation_m)),
+            torso_inertia_kgm2: torso.inertia_kgm2[2],
+            lumbar_name: check_hinge(m, back)?,
+        };
         let mut legs = Vec::new();
         for side in ["r", "l"] {
             legs.push(Self::leg(m, side, opt)?);
@@ -246,7 +279,7 @@ impl HumanModel {
             leg_chain: chain,
         };
         robot.validate()?;
-        Ok(Self { robot, hip_in_pelvis_m: hp, knee_in_femur_m: knee, thigh_offset_rad: delta, options: opt, names })
+        Ok(Self { robot, hip_in_pelvis_m: hp, knee_in_femur_m: knee, thigh_offset_rad: delta, options: opt, names, trunk_parts })
     }
 
     /// One leg: segments, knee hinge, δ, coordinate names, contact spheres.

@@ -70,7 +70,10 @@ pub fn motion_from_ik(human: &HumanModel, ik: &Table, cutoff_hz: f64) -> Result<
         qd[1] = vy + w * rh[0];
         qdd[0] = ax - a * rh[1] - w * w * rh[0];
         qdd[1] = ay + a * rh[0] - w * w * rh[1];
-        for k in 2..NQ {
+        q[2] = phi;
+        qd[2] = w;
+        qdd[2] = a;
+        for k in 3..NQ {
             let (v, r, acc) = g(k);
             q[k] = v;
             qd[k] = r;

@@ -1,0 +1,5 @@
+//! Criterion benches of the walking simulation (filled in below).
+use criterion::{Criterion, criterion_group, criterion_main};
+fn bench(_c: &mut Criterion) {}
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,431 @@
+//! `cargo xtask gait`: gait events, stride and stance statistics, normalised cycles and
+//! report-Fig.-4.2-style plots (joint angles and angular velocities against time, raw and
+//! filtered) of an OpenSim IK file, with events from a force file when given (vertical GRF
+//! crossing 20 N) or from kinematics (Zeni's hip–ankle reversal). `reproduce` adds the
+//! section "Gait data and reference trajectory (report §1.3, §4.2)".
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use biped_gait::{
+    DEFAULT_MIN_PHASE_S, FootEvents, GaitError, Grf, LegLengths, MEAN_STRIDE_STO, MeanCycle,
+    ReadOptions, ReferenceTrajectory, Scaling, StanceGrf, Stride, Table, central_difference,
+    derivatives, events_from_force, events_from_kinematics, mean_sd_of, normalise_interval,
+    parse_storage, read_storage, stride_stats, strides, strides_within,
+};
+use serde_json::{Value, json};
+
+use crate::cli;
+use crate::plot::{Figure, Panel, Series};
+use crate::report::Report;
+
+/// Flags of `cargo xtask gait`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// OpenSim IK motion file (`.mot`/`.sto`) with hip_flexion_*, knee_angle_*, ankle_angle_*.
+    #[arg(long)]
+    pub ik: PathBuf,
+    /// Force file (`.mot`); events come from its vertical GRF. Without it: kinematic events.
+    #[arg(long)]
+    pub grf: Option<PathBuf>,
+    /// ExternalLoads `.xml` mapping force columns to feet (default: the `.xml` beside --grf,
+    /// else guessed from the labels).
+    #[arg(long)]
+    pub loads: Option<PathBuf>,
+    /// Output directory for figures and CSV.
+    #[arg(long, default_value = "target/gait")]
+    pub out: PathBuf,
+    /// Print the JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Low-pass cutoff (Hz) for the filtered curves.
+    #[arg(long, default_value_t = 6.0)]
+    pub cutoff_hz: f64,
+    /// Vertical-force threshold (N) for contact.
+    #[arg(long, default_value_t = 20.0)]
+    pub threshold_n: f64,
+}
+
+const JOINTS: [&str; 3] = ["hip_flexion", "knee_angle", "ankle_angle"];
+
+fn bad(e: GaitError) -> anyhow::Error {
+    cli::bad(e)
+}
+
+/// Events, strides and statistics of both feet.
+pub struct Analysis {
+    /// Right then left events.
+    pub events: [FootEvents; 2],
+    /// Right then left strides (complete, from the events' record).
+    pub strides: [Vec<Stride>; 2],
+    /// Mean stance fraction per foot, if any stride had a toe-off.
+    pub stance: [Option<f64>; 2],
+    /// Mean stride time over both feet (s), if any stride.
+    pub stride_time_s: Option<f64>,
+    /// "force" or "kinematics".
+    pub source: &'static str,
+}
+
+/// Finds the events (force if given, else kinematics) and their statistics.
+pub fn analyse(ik: &Table, grf: Option<&Grf>, cutoff_hz: f64) -> Result<Analysis> {
+    let (events, source) = match grf {
+        Some(g) => (
+            [
+                events_from_force(&g.time, &g.right.vertical_n(), g.threshold_n, DEFAULT_MIN_PHASE_S),
+                events_from_force(&g.time, &g.left.vertical_n(), g.threshold_n, DEFAULT_MIN_PHASE_S),
+            ],
+            "force",
+        ),
+        None => {
+            let legs = LegLengths::from_robot(&biped_model::Robot::default_robot()?);
+            (
+                [
+                    events_from_kinematics(ik, "r", &legs, cutoff_hz).map_err(bad)?,
+                    events_from_kinematics(ik, "l", &legs, cutoff_hz).map_err(bad)?,
+                ],
+                "kinematics",
+            )
+        }
+    };
+    let st = [strides(&events[0]), strides(&events[1])];
+    let stance = [
+        stride_stats(&st[0], "right").ok().map(|s| s.stance_fraction),
+        stride_stats(&st[1], "left").ok().map(|s| s.stance_fraction),
+    ];
+    let all: Vec<f64> = st.iter().flatten().map(Stride::duration_s).collect();
+    let stride_time_s = (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64);
+    Ok(Analysis {
+        events,
+        strides: st,
+        stance,
+        stride_time_s,
+        source,
+    })
+}
+
+/// The JSON of the issue: strides, heel strikes, stance fraction, stride time.
+pub fn summary_json(a: &Analysis) -> Value {
+    let opt = |v: Option<f64>| v.map_or(Value::Null, cli::num);
+    json!({
+        "strides": {"right": a.strides[0].len(), "left": a.strides[1].len()},
+        "heel_strikes_s": {"right": a.events[0].heel_strikes_s, "left": a.events[1].heel_strikes_s},
+        "stance_fraction": {"right": opt(a.stance[0]), "left": opt(a.stance[1])},
+        "stride_time_s": opt(a.stride_time_s),
+    })
+}
+
+/// Report Fig. 4.2 style: angles (deg) and angular velocities (deg/s) of both legs against
+/// time, raw (dots; velocity by raw central differences) and filtered (lines).
+pub fn fig_4_2(ik: &Table, cutoff_hz: f64, dir: &Path, stem: &str) -> Result<()> {
+    let dt = ik.mean_dt().map_err(bad)?;
+    let mut angle_panels = Vec::new();
+    let mut vel_panels = Vec::new();
+    for j in JOINTS {
+        let mut pa = Panel {
+            title: format!("{j} (raw dots, {cutoff_hz} Hz zero-lag filtered lines)"),
+            x_label: "time (s)".into(),
+            y_label: "angle (deg)".into(),
+            ..Panel::default()
+        };
+        let mut pv = Panel {
+            title: format!("{j} velocity"),
+            x_label: "time (s)".into(),
+            y_label: "angular velocity (deg/s)".into(),
+            ..Panel::default()
+        };
+        for (k, side) in ["r", "l"].iter().enumerate() {
+            let name = format!("{j}_{side}");
+            let raw = ik.column(&name).map_err(bad)?;
+            let d = derivatives(raw, dt, cutoff_hz).map_err(bad)?;
+            let rv = central_difference(raw, dt);
+            let pts = |v: &[f64]| ik.time.iter().zip(v).map(|(t, x)| (*t, x.to_degrees())).collect::<Vec<_>>();
+            let leg = if k == 0 { "right" } else { "left" };
+            pa.series.push(Series::points(format!("{leg} raw"), pts(raw), 2 * k, 2));
+            pa.series.push(Series::line(format!("{leg} filtered"), pts(&d.q), 2 * k + 1));
+            pv.series.push(Series::points(format!("{leg} raw (central diff.)"), pts(&rv), 2 * k, 2));
+            pv.series.push(Series::line(format!("{leg} filtered"), pts(&d.qd), 2 * k + 1));
+        }
+        angle_panels.push(pa);
+        vel_panels.push(pv);
+    }
+    angle_panels.extend(vel_panels);
+    Figure::grid(angle_panels, 3).save(dir, stem)?;
+    Ok(())
+}
+
+/// Normalised cycles (101 points) of each joint over the strides inside the IK record:
+/// mean ± SD when at least two, the single stride otherwise.
+pub fn cycles(ik: &Table, a: &Analysis) -> Result<Vec<(String, MeanCycle)>> {
+    let mut out = Vec::new();
+    for (k, side) in ["r", "l"].iter().enumerate() {
+        let inside = strides_within(&ik.time, &a.strides[k]);
+        if inside.is_empty() {
+            continue;
+        }
+        for j in JOINTS {
+            let name = format!("{j}_{side}");
+            let x = ik.column(&name).map_err(bad)?;
+            let curves: Vec<Vec<f64>> = inside
+                .iter()
+                .map(|s| normalise_interval(&ik.time, x, s.start_s, s.end_s, 101))
+                .collect();
+            out.push((name, mean_sd_of(&curves)));
+        }
+    }
+    Ok(out)
+}
+
+fn cycles_csv(c: &[(String, MeanCycle)]) -> String {
+    let mut s = String::from("cycle_pct");
+    for (n, _) in c {
+        s.push_str(&format!(",{n}_deg,{n}_sd_deg"));
+    }
+    s.push('\n');
+    for k in 0..101 {
+        s.push_str(&k.to_string());
+        for (_, m) in c {
+            s.push_str(&format!(",{:.6},{:.6}", m.mean[k].to_degrees(), m.sd[k].to_degrees()));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn cycles_figure(c: &[(String, MeanCycle)], dir: &Path, stem: &str) -> Result<()> {
+    let panels = JOINTS
+        .iter()
+        .map(|j| {
+            let mut p = Panel {
+                title: format!("{j}: mean ± SD over strides"),
+                x_label: "gait cycle (%)".into(),
+                y_label: "angle (deg)".into(),
+                ..Panel::default()
+            };
+            for (i, (n, m)) in c.iter().filter(|(n, _)| n.starts_with(j)).enumerate() {
+                let line = (0..101).map(|k| (k as f64, m.mean[k].to_degrees())).collect();
+                let band = (0..101)
+                    .map(|k| (k as f64, (m.mean[k] - m.sd[k]).to_degrees(), (m.mean[k] + m.sd[k]).to_degrees()))
+                    .collect();
+                p.series.push(Series::line(format!("{n} (n = {})", m.n_strides), line, i).with_band(band));
+            }
+            p
+        })
+        .collect();
+    Figure::grid(panels, 3).save(dir, stem)?;
+    Ok(())
+}
+
+/// Runs `cargo xtask gait`.
+pub fn run(args: &Args) -> Result<()> {
+    let ik = read_storage(&args.ik, &ReadOptions::default()).map_err(bad)?;
+    let grf = match &args.grf {
+        Some(p) => Some(Grf::from_files(p, args.loads.as_deref(), args.threshold_n).map_err(bad)?),
+        None if args.loads.is_some() => return Err(cli::bad("--loads needs --grf")),
+        None => None,
+    };
+    let a = analyse(&ik, grf.as_ref(), args.cutoff_hz)?;
+    cli::ensure_dir(&args.out)?;
+    fig_4_2(&ik, args.cutoff_hz, &args.out, "gait_angles_velocities")?;
+    let c = cycles(&ik, &a)?;
+    if !c.is_empty() {
+        cli::write_text(&args.out.join("gait_cycles.csv"), &cycles_csv(&c))?;
+        cycles_figure(&c, &args.out, "gait_cycles")?;
+    }
+    let js = summary_json(&a);
+    cli::write_json(&args.out.join("gait.json"), &js)?;
+    if args.json {
+        cli::print_json(&js)?;
+    } else {
+        println!("events from {}", a.source);
+        for (k, leg) in ["right", "left"].iter().enumerate() {
+            let hs: Vec<String> = a.events[k].heel_strikes_s.iter().map(|t| format!("{t:.3}")).collect();
+            println!(
+                "{leg}: {} strides, heel strikes [{}] s, stance {}",
+                a.strides[k].len(),
+                hs.join(", "),
+                a.stance[k].map_or("n/a".into(), |f| format!("{:.1} %", 100.0 * f))
+            );
+        }
+        if let Some(t) = a.stride_time_s {
+            println!("mean stride time {t:.3} s");
+        }
+        println!("figures and CSV in {}", args.out.display());
+    }
+    Ok(())
+}
+
+fn reference_figure(r: &ReferenceTrajectory, dir: &Path, stem: &str) -> Result<()> {
+    let t_end = 2.5 * r.stride_time_s();
+    let n = 600;
+    let ts: Vec<f64> = (0..=n).map(|i| t_end * i as f64 / n as f64).collect();
+    let ev: Vec<_> = ts.iter().map(|&t| r.eval(t)).collect();
+    let names = ["hip", "knee", "ankle"];
+    let mut panels = Vec::new();
+    for (leg, off) in [("right", 0), ("left", 3)] {
+        let mut p = Panel {
+            title: format!("{leg} leg reference q (2.5 strides, seam at T = {:.3} s)", r.stride_time_s()),
+            x_label: "time (s)".into(),
+            y_label: "angle (deg)".into(),
+            ..Panel::default()
+        };
+        let mut v = Panel {
+            title: format!("{leg} leg reference q̇"),
+            x_label: "time (s)".into(),
+            y_label: "angular velocity (deg/s)".into(),
+            ..Panel::default()
+        };
+        for (j, name) in names.iter().enumerate() {
+            p.series.push(Series::line(*name, ts.iter().zip(&ev).map(|(t, e)| (*t, e.0[off + j].to_degrees())).collect(), j));
+            v.series.push(Series::line(*name, ts.iter().zip(&ev).map(|(t, e)| (*t, e.1[off + j].to_degrees())).collect(), j));
+        }
+        panels.push(p);
+        panels.push(v);
+    }
+    if r.has_pelvis() {
+        let ps: Vec<_> = ts.iter().filter_map(|&t| r.pelvis(t).map(|p| (t, p))).collect();
+        let mut p = Panel {
+            title: "hip centre: x − v·t and y − mean (mm)".into(),
+            x_label: "time (s)".into(),
+            y_label: "mm".into(),
+            ..Panel::default()
+        };
+        let ym = ps.iter().map(|(_, p)| p.0[1]).sum::<f64>() / ps.len() as f64;
+        p.series.push(Series::line("x − v t", ps.iter().map(|(t, p)| (*t, 1000.0 * (p.0[0] - r.speed_mps() * t))).collect(), 0));
+        p.series.push(Series::line(format!("y − {ym:.3} m"), ps.iter().map(|(t, p)| (*t, 1000.0 * (p.0[1] - ym))).collect(), 1));
+        let mut q = Panel {
+            title: "trunk pitch (pelvis_tilt)".into(),
+            x_label: "time (s)".into(),
+            y_label: "angle (deg)".into(),
+            ..Panel::default()
+        };
+        q.series.push(Series::line("pitch", ps.iter().map(|(t, p)| (*t, p.0[2].to_degrees())).collect(), 2));
+        panels.push(p);
+        panels.push(q);
+    }
+    Figure::grid(panels, 2).save(dir, stem)?;
+    Ok(())
+}
+
+/// Largest jump of q, q̇, q̈ across the stride seam t = T (relative to each signal's range).
+fn seam_jump(r: &ReferenceTrajectory) -> [f64; 3] {
+    let t = r.stride_time_s();
+    let (a, b) = (r.eval(t * (1.0 - 1e-12)), r.eval(t * (1.0 + 1e-12)));
+    let mut out = [0.0f64; 3];
+    for j in 0..6 {
+        out[0] = out[0].max((a.0[j] - b.0[j]).abs());
+        out[1] = out[1].max((a.1[j] - b.1[j]).abs());
+        out[2] = out[2].max((a.2[j] - b.2[j]).abs());
+    }
+    out
+}
+
+/// Adds "Gait data and reference trajectory (report §1.3, §4.2)".
+pub fn reproduce(rep: &mut Report) -> Result<()> {
+    let fixture = parse_storage(MEAN_STRIDE_STO, "fixtures/gait/mean_stride.sto", &ReadOptions::default())?;
+    let hv = |k: &str| -> Result<f64> {
+        fixture
+            .header_value(k)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| anyhow::anyhow!("fixtures/gait/mean_stride.sto lacks {k}"))
+    };
+    let long = cli::shared_data().map(|d| d.join("subject01/long/subject01_walk1_grf.mot")).filter(|p| p.is_file());
+    let (stance, stride_t, hs_right, note) = match &long {
+        Some(p) => {
+            let g = Grf::from_files(p, None, 20.0)?;
+            let ev = [
+                events_from_force(&g.time, &g.right.vertical_n(), 20.0, DEFAULT_MIN_PHASE_S),
+                events_from_force(&g.time, &g.left.vertical_n(), 20.0, DEFAULT_MIN_PHASE_S),
+            ];
+            let sr = stride_stats(&strides(&ev[0]), "right")?;
+            let sl = stride_stats(&strides(&ev[1]), "left")?;
+            let t = (sr.stride_time_s + sl.stride_time_s) / 2.0;
+            (
+                [sr.stance_fraction, sl.stance_fraction],
+                t,
+                Some(ev[0].heel_strikes_s.clone()),
+                "measured now on the 15 s force file `subject01/long/subject01_walk1_grf.mot` \
+                 (vertical GRF crossing 20 N)"
+                    .to_string(),
+            )
+        }
+        None => (
+            [hv("stance_fraction_r")?, hv("stance_fraction_l")?],
+            hv("stride_time_s")?,
+            None,
+            "**long-file check skipped** (`../shared/data` absent): stance and stride time are \
+             read from the committed fixture `fixtures/gait/mean_stride.sto`"
+                .to_string(),
+        ),
+    };
+    let keep = ReferenceTrajectory::default_robot()?;
+    let froude = ReferenceTrajectory::embedded(Scaling::froude())?;
+    let sc = Scaling::report();
+    let human_v = hv("human_speed_mps")?;
+    let stance_grf = StanceGrf::embedded(sc)?;
+    let peak_fy = stance_grf.fy_n.iter().cloned().fold(f64::MIN, f64::max);
+    let jump = seam_jump(&keep);
+    reference_figure(&keep, &rep.out, "gait_reference")?;
+    let fig42 = match cli::shared_data().map(|d| d.join("subject01/planar/subject01_walk_IK.mot")) {
+        Some(p) if p.is_file() => {
+            let ik = read_storage(&p, &ReadOptions::default())?;
+            fig_4_2(&ik, 6.0, &rep.out, "gait_fig4_2")?;
+            true
+        }
+        _ => false,
+    };
+    let report_speed = rep.number("scale.robot_speed_mps")?.f64()?;
+    let report_ratio = rep.number("scale.length_ratio")?.f64()?;
+    let cells = (
+        rep.cell("gait.stance_fraction"),
+        rep.cell("gait.swing_fraction"),
+        rep.cell("scale.length_ratio"),
+        rep.cell("scale.robot_speed_mps"),
+    );
+    let s = rep.section("Gait data and reference trajectory (report §1.3, §4.2)");
+    s.text(format!(
+        "Human data: OpenSim subject01 treadmill walk (72.6 kg, 1.8034 m; the report's \
+         \"simtk.org, 1.80 m\" subject). Gait events and stance fractions are {note}. The \
+         reference trajectory is a C² periodic cubic spline through the mean normalised stride \
+         of `fixtures/gait/mean_stride.sto` (`cargo xtask make-fixtures`), left leg at phase \
+         {:.3} of the right stride, scaled to the robot keeping cadence as the report does \
+         (angles unchanged, lengths ÷ {:.4}, GRF × 60/72.6). The OpenSim → robot sign mapping \
+         is the identity (robot knee + = extension, as OpenSim's knee_angle).",
+        keep.left_phase(),
+        sc.length_ratio()
+    ));
+    if let Some(hs) = &hs_right {
+        let list: Vec<String> = hs.iter().map(|t| format!("{t:.3}")).collect();
+        s.text(format!("Right heel strikes (s): {}.", list.join(", ")));
+    }
+    s.row("right heel strikes in the 15 s record", "—", hs_right.as_ref().map_or("skipped".into(), |h| h.len().to_string()), "data README: 12");
+    s.row("stance fraction, right", cells.0.clone(), format!("{:.3}", stance[0]), "report: ~60 % (textbook); data README: 0.638");
+    s.row("stance fraction, left", cells.0, format!("{:.3}", stance[1]), "data README: 0.631");
+    s.row("swing fraction, right", cells.1, format!("{:.3}", 1.0 - stance[0]), "1 − stance");
+    s.row("stride time (human)", "—", format!("{stride_t:.3} s"), "data README: ≈ 1.226 s");
+    s.row("length ratio human/robot", cells.2, format!("{:.4}", sc.length_ratio()), format!("1.8034/1.28; the report rounds to {report_ratio}"));
+    s.row("human walking speed", format!("{:.2} m/s (0.786 × 1.4)", report_speed * report_ratio), format!("{human_v:.3} m/s"), "belt speed from the stance ankle's backward speed (IK + planar FK)");
+    s.row("robot walking speed (keep cadence)", cells.3, format!("{:.3} m/s", keep.speed_mps()), format!("human speed ÷ {:.4}; report divides 1.10 by 1.4", sc.length_ratio()));
+    s.row("robot walking speed (Froude)", "—", format!("{:.3} m/s", froude.speed_mps()), format!("alternative: stride time {:.3} s instead of {:.3} s", froude.stride_time_s(), keep.stride_time_s()));
+    s.row("peak vertical GRF of one stance (robot)", "—", format!("{peak_fy:.0} N"), format!("{:.2} × robot weight; human × 60/72.6", peak_fy / (60.0 * 9.80665)));
+    s.row("reference seam jump |Δq|, |Δq̇|, |Δq̈|", "—", format!("{:.1e} rad, {:.1e} rad/s, {:.1e} rad/s²", jump[0], jump[1], jump[2]), "periodic spline: continuous to rounding");
+    s.figure("Robot reference trajectory (scaled subject01 mean stride, 2.5 strides): joint angles, velocities, hip-centre path and trunk pitch", "gait_reference");
+    if fig42 {
+        s.figure("Report Fig. 4.2 style: subject01 planar IK, raw (dots) and 6 Hz zero-lag filtered (lines) angles and angular velocities", "gait_fig4_2");
+    }
+    rep.summary(
+        "gait",
+        json!({
+            "long_file_checked": long.is_some(),
+            "heel_strikes_right_s": hs_right,
+            "stance_fraction": {"right": cli::num(stance[0]), "left": cli::num(stance[1])},
+            "stride_time_s": cli::num(stride_t),
+            "length_ratio": cli::num(sc.length_ratio()),
+            "human_speed_mps": cli::num(human_v),
+            "robot_speed_mps": {"keep_cadence": cli::num(keep.speed_mps()), "froude": cli::num(froude.speed_mps())},
+            "robot_stride_time_s": {"keep_cadence": cli::num(keep.stride_time_s()), "froude": cli::num(froude.stride_time_s())},
+            "peak_vertical_grf_robot_n": cli::num(peak_fy),
+            "seam_jump": [cli::num(jump[0]), cli::num(jump[1]), cli::num(jump[2])],
+        }),
+    );
+    Ok(())
+}
