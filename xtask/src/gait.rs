@@ -71,8 +71,18 @@ pub fn analyse(ik: &Table, grf: Option<&Grf>, cutoff_hz: f64) -> Result<Analysis
     let (events, source) = match grf {
         Some(g) => (
             [
-                events_from_force(&g.time, &g.right.vertical_n(), g.threshold_n, DEFAULT_MIN_PHASE_S),
-                events_from_force(&g.time, &g.left.vertical_n(), g.threshold_n, DEFAULT_MIN_PHASE_S),
+                events_from_force(
+                    &g.time,
+                    &g.right.vertical_n(),
+                    g.threshold_n,
+                    DEFAULT_MIN_PHASE_S,
+                ),
+                events_from_force(
+                    &g.time,
+                    &g.left.vertical_n(),
+                    g.threshold_n,
+                    DEFAULT_MIN_PHASE_S,
+                ),
             ],
             "force",
         ),
@@ -89,7 +99,9 @@ pub fn analyse(ik: &Table, grf: Option<&Grf>, cutoff_hz: f64) -> Result<Analysis
     };
     let st = [strides(&events[0]), strides(&events[1])];
     let stance = [
-        stride_stats(&st[0], "right").ok().map(|s| s.stance_fraction),
+        stride_stats(&st[0], "right")
+            .ok()
+            .map(|s| s.stance_fraction),
         stride_stats(&st[1], "left").ok().map(|s| s.stance_fraction),
     ];
     let all: Vec<f64> = st.iter().flatten().map(Stride::duration_s).collect();
@@ -138,12 +150,32 @@ pub fn fig_4_2(ik: &Table, cutoff_hz: f64, dir: &Path, stem: &str) -> Result<()>
             let raw = ik.column(&name).map_err(bad)?;
             let d = derivatives(raw, dt, cutoff_hz).map_err(bad)?;
             let rv = central_difference(raw, dt);
-            let pts = |v: &[f64]| ik.time.iter().zip(v).map(|(t, x)| (*t, x.to_degrees())).collect::<Vec<_>>();
+            let pts = |v: &[f64]| {
+                ik.time
+                    .iter()
+                    .zip(v)
+                    .map(|(t, x)| (*t, x.to_degrees()))
+                    .collect::<Vec<_>>()
+            };
             let leg = if k == 0 { "right" } else { "left" };
-            pa.series.push(Series::points(format!("{leg} raw"), pts(raw), 2 * k, 2));
-            pa.series.push(Series::line(format!("{leg} filtered"), pts(&d.q), 2 * k + 1));
-            pv.series.push(Series::points(format!("{leg} raw (central diff.)"), pts(&rv), 2 * k, 2));
-            pv.series.push(Series::line(format!("{leg} filtered"), pts(&d.qd), 2 * k + 1));
+            pa.series
+                .push(Series::points(format!("{leg} raw"), pts(raw), 2 * k, 2));
+            pa.series.push(Series::line(
+                format!("{leg} filtered"),
+                pts(&d.q),
+                2 * k + 1,
+            ));
+            pv.series.push(Series::points(
+                format!("{leg} raw (central diff.)"),
+                pts(&rv),
+                2 * k,
+                2,
+            ));
+            pv.series.push(Series::line(
+                format!("{leg} filtered"),
+                pts(&d.qd),
+                2 * k + 1,
+            ));
         }
         angle_panels.push(pa);
         vel_panels.push(pv);
@@ -184,7 +216,11 @@ fn cycles_csv(c: &[(String, MeanCycle)]) -> String {
     for k in 0..101 {
         s.push_str(&k.to_string());
         for (_, m) in c {
-            s.push_str(&format!(",{:.6},{:.6}", m.mean[k].to_degrees(), m.sd[k].to_degrees()));
+            s.push_str(&format!(
+                ",{:.6},{:.6}",
+                m.mean[k].to_degrees(),
+                m.sd[k].to_degrees()
+            ));
         }
         s.push('\n');
     }
@@ -202,11 +238,21 @@ fn cycles_figure(c: &[(String, MeanCycle)], dir: &Path, stem: &str) -> Result<()
                 ..Panel::default()
             };
             for (i, (n, m)) in c.iter().filter(|(n, _)| n.starts_with(j)).enumerate() {
-                let line = (0..101).map(|k| (k as f64, m.mean[k].to_degrees())).collect();
-                let band = (0..101)
-                    .map(|k| (k as f64, (m.mean[k] - m.sd[k]).to_degrees(), (m.mean[k] + m.sd[k]).to_degrees()))
+                let line = (0..101)
+                    .map(|k| (k as f64, m.mean[k].to_degrees()))
                     .collect();
-                p.series.push(Series::line(format!("{n} (n = {})", m.n_strides), line, i).with_band(band));
+                let band = (0..101)
+                    .map(|k| {
+                        (
+                            k as f64,
+                            (m.mean[k] - m.sd[k]).to_degrees(),
+                            (m.mean[k] + m.sd[k]).to_degrees(),
+                        )
+                    })
+                    .collect();
+                p.series.push(
+                    Series::line(format!("{n} (n = {})", m.n_strides), line, i).with_band(band),
+                );
             }
             p
         })
@@ -238,7 +284,11 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         println!("events from {}", a.source);
         for (k, leg) in ["right", "left"].iter().enumerate() {
-            let hs: Vec<String> = a.events[k].heel_strikes_s.iter().map(|t| format!("{t:.3}")).collect();
+            let hs: Vec<String> = a.events[k]
+                .heel_strikes_s
+                .iter()
+                .map(|t| format!("{t:.3}"))
+                .collect();
             println!(
                 "{leg}: {} strides, heel strikes [{}] s, stance {}",
                 a.strides[k].len(),
@@ -263,7 +313,10 @@ fn reference_figure(r: &ReferenceTrajectory, dir: &Path, stem: &str) -> Result<(
     let mut panels = Vec::new();
     for (leg, off) in [("right", 0), ("left", 3)] {
         let mut p = Panel {
-            title: format!("{leg} leg reference q (2.5 strides, seam at T = {:.3} s)", r.stride_time_s()),
+            title: format!(
+                "{leg} leg reference q (2.5 strides, seam at T = {:.3} s)",
+                r.stride_time_s()
+            ),
             x_label: "time (s)".into(),
             y_label: "angle (deg)".into(),
             ..Panel::default()
@@ -275,14 +328,31 @@ fn reference_figure(r: &ReferenceTrajectory, dir: &Path, stem: &str) -> Result<(
             ..Panel::default()
         };
         for (j, name) in names.iter().enumerate() {
-            p.series.push(Series::line(*name, ts.iter().zip(&ev).map(|(t, e)| (*t, e.0[off + j].to_degrees())).collect(), j));
-            v.series.push(Series::line(*name, ts.iter().zip(&ev).map(|(t, e)| (*t, e.1[off + j].to_degrees())).collect(), j));
+            p.series.push(Series::line(
+                *name,
+                ts.iter()
+                    .zip(&ev)
+                    .map(|(t, e)| (*t, e.0[off + j].to_degrees()))
+                    .collect(),
+                j,
+            ));
+            v.series.push(Series::line(
+                *name,
+                ts.iter()
+                    .zip(&ev)
+                    .map(|(t, e)| (*t, e.1[off + j].to_degrees()))
+                    .collect(),
+                j,
+            ));
         }
         panels.push(p);
         panels.push(v);
     }
     if r.has_pelvis() {
-        let ps: Vec<_> = ts.iter().filter_map(|&t| r.pelvis(t).map(|p| (t, p))).collect();
+        let ps: Vec<_> = ts
+            .iter()
+            .filter_map(|&t| r.pelvis(t).map(|p| (t, p)))
+            .collect();
         let mut p = Panel {
             title: "hip centre: x − v·t and y − mean (mm)".into(),
             x_label: "time (s)".into(),
@@ -290,15 +360,31 @@ fn reference_figure(r: &ReferenceTrajectory, dir: &Path, stem: &str) -> Result<(
             ..Panel::default()
         };
         let ym = ps.iter().map(|(_, p)| p.0[1]).sum::<f64>() / ps.len() as f64;
-        p.series.push(Series::line("x − v t", ps.iter().map(|(t, p)| (*t, 1000.0 * (p.0[0] - r.speed_mps() * t))).collect(), 0));
-        p.series.push(Series::line(format!("y − {ym:.3} m"), ps.iter().map(|(t, p)| (*t, 1000.0 * (p.0[1] - ym))).collect(), 1));
+        p.series.push(Series::line(
+            "x − v t",
+            ps.iter()
+                .map(|(t, p)| (*t, 1000.0 * (p.0[0] - r.speed_mps() * t)))
+                .collect(),
+            0,
+        ));
+        p.series.push(Series::line(
+            format!("y − {ym:.3} m"),
+            ps.iter()
+                .map(|(t, p)| (*t, 1000.0 * (p.0[1] - ym)))
+                .collect(),
+            1,
+        ));
         let mut q = Panel {
             title: "trunk pitch (pelvis_tilt)".into(),
             x_label: "time (s)".into(),
             y_label: "angle (deg)".into(),
             ..Panel::default()
         };
-        q.series.push(Series::line("pitch", ps.iter().map(|(t, p)| (*t, p.0[2].to_degrees())).collect(), 2));
+        q.series.push(Series::line(
+            "pitch",
+            ps.iter().map(|(t, p)| (*t, p.0[2].to_degrees())).collect(),
+            2,
+        ));
         panels.push(p);
         panels.push(q);
     }
@@ -321,14 +407,20 @@ fn seam_jump(r: &ReferenceTrajectory) -> [f64; 3] {
 
 /// Adds "Gait data and reference trajectory (report §1.3, §4.2)".
 pub fn reproduce(rep: &mut Report) -> Result<()> {
-    let fixture = parse_storage(MEAN_STRIDE_STO, "fixtures/gait/mean_stride.sto", &ReadOptions::default())?;
+    let fixture = parse_storage(
+        MEAN_STRIDE_STO,
+        "fixtures/gait/mean_stride.sto",
+        &ReadOptions::default(),
+    )?;
     let hv = |k: &str| -> Result<f64> {
         fixture
             .header_value(k)
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| anyhow::anyhow!("fixtures/gait/mean_stride.sto lacks {k}"))
     };
-    let long = cli::shared_data().map(|d| d.join("subject01/long/subject01_walk1_grf.mot")).filter(|p| p.is_file());
+    let long = cli::shared_data()
+        .map(|d| d.join("subject01/long/subject01_walk1_grf.mot"))
+        .filter(|p| p.is_file());
     let (stance, stride_t, hs_right, note) = match &long {
         Some(p) => {
             let g = Grf::from_files(p, None, 20.0)?;
@@ -384,7 +476,7 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
     let s = rep.section("Gait data and reference trajectory (report §1.3, §4.2)");
     s.text(format!(
         "Human data: OpenSim subject01 treadmill walk (72.6 kg, 1.8034 m; the report's \
-         \"simtk.org, 1.80 m\" subject). Gait events and stance fractions are {note}. The \
+         \"simtk.org, 1.80 m\" subject). Gait events and stance fractions: {note}. The \
          reference trajectory is a C² periodic cubic spline through the mean normalised stride \
          of `fixtures/gait/mean_stride.sto` (`cargo xtask make-fixtures`), left leg at phase \
          {:.3} of the right stride, scaled to the robot keeping cadence as the report does \
@@ -397,17 +489,89 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         let list: Vec<String> = hs.iter().map(|t| format!("{t:.3}")).collect();
         s.text(format!("Right heel strikes (s): {}.", list.join(", ")));
     }
-    s.row("right heel strikes in the 15 s record", "—", hs_right.as_ref().map_or("skipped".into(), |h| h.len().to_string()), "data README: 12");
-    s.row("stance fraction, right", cells.0.clone(), format!("{:.3}", stance[0]), "report: ~60 % (textbook); data README: 0.638");
-    s.row("stance fraction, left", cells.0, format!("{:.3}", stance[1]), "data README: 0.631");
-    s.row("swing fraction, right", cells.1, format!("{:.3}", 1.0 - stance[0]), "1 − stance");
-    s.row("stride time (human)", "—", format!("{stride_t:.3} s"), "data README: ≈ 1.226 s");
-    s.row("length ratio human/robot", cells.2, format!("{:.4}", sc.length_ratio()), format!("1.8034/1.28; the report rounds to {report_ratio}"));
-    s.row("human walking speed", format!("{:.2} m/s (0.786 × 1.4)", report_speed * report_ratio), format!("{human_v:.3} m/s"), "belt speed from the stance ankle's backward speed (IK + planar FK)");
-    s.row("robot walking speed (keep cadence)", cells.3, format!("{:.3} m/s", keep.speed_mps()), format!("human speed ÷ {:.4}; report divides 1.10 by 1.4", sc.length_ratio()));
-    s.row("robot walking speed (Froude)", "—", format!("{:.3} m/s", froude.speed_mps()), format!("alternative: stride time {:.3} s instead of {:.3} s", froude.stride_time_s(), keep.stride_time_s()));
-    s.row("peak vertical GRF of one stance (robot)", "—", format!("{peak_fy:.0} N"), format!("{:.2} × robot weight; human × 60/72.6", peak_fy / (60.0 * 9.80665)));
-    s.row("reference seam jump |Δq|, |Δq̇|, |Δq̈|", "—", format!("{:.1e} rad, {:.1e} rad/s, {:.1e} rad/s²", jump[0], jump[1], jump[2]), "periodic spline: continuous to rounding");
+    s.row(
+        "right heel strikes in the 15 s record",
+        "—",
+        hs_right
+            .as_ref()
+            .map_or("skipped".into(), |h| h.len().to_string()),
+        "data README: 12",
+    );
+    s.row(
+        "stance fraction, right",
+        cells.0.clone(),
+        format!("{:.3}", stance[0]),
+        "report: ~60 % (textbook); data README: 0.638",
+    );
+    s.row(
+        "stance fraction, left",
+        cells.0,
+        format!("{:.3}", stance[1]),
+        "data README: 0.631",
+    );
+    s.row(
+        "swing fraction, right",
+        cells.1,
+        format!("{:.3}", 1.0 - stance[0]),
+        "1 − stance",
+    );
+    s.row(
+        "stride time (human)",
+        "—",
+        format!("{stride_t:.3} s"),
+        "data README: ≈ 1.226 s",
+    );
+    s.row(
+        "length ratio human/robot",
+        cells.2,
+        format!("{:.4}", sc.length_ratio()),
+        format!("1.8034/1.28; the report rounds to {report_ratio}"),
+    );
+    s.row(
+        "human walking speed",
+        format!("{:.2} m/s (0.786 × 1.4)", report_speed * report_ratio),
+        format!("{human_v:.3} m/s"),
+        "belt speed from the stance ankle's backward speed (IK + planar FK)",
+    );
+    s.row(
+        "robot walking speed (keep cadence)",
+        cells.3,
+        format!("{:.3} m/s", keep.speed_mps()),
+        format!(
+            "human speed ÷ {:.4} (with the data README's 1.10 m/s: {:.3} m/s); the report \
+             divides 1.10 by 1.4",
+            sc.length_ratio(),
+            sc.speed(1.10)
+        ),
+    );
+    s.row(
+        "robot walking speed (Froude)",
+        "—",
+        format!("{:.3} m/s", froude.speed_mps()),
+        format!(
+            "alternative: stride time {:.3} s instead of {:.3} s",
+            froude.stride_time_s(),
+            keep.stride_time_s()
+        ),
+    );
+    s.row(
+        "peak vertical GRF of one stance (robot)",
+        "—",
+        format!("{peak_fy:.0} N"),
+        format!(
+            "{:.2} × robot weight; human × 60/72.6",
+            peak_fy / (60.0 * 9.80665)
+        ),
+    );
+    s.row(
+        "reference seam jump |Δq|, |Δq̇|, |Δq̈|",
+        "—",
+        format!(
+            "{:.1e} rad, {:.1e} rad/s, {:.1e} rad/s²",
+            jump[0], jump[1], jump[2]
+        ),
+        "periodic spline: continuous to rounding",
+    );
     s.figure("Robot reference trajectory (scaled subject01 mean stride, 2.5 strides): joint angles, velocities, hip-centre path and trunk pitch", "gait_reference");
     if fig42 {
         s.figure("Report Fig. 4.2 style: subject01 planar IK, raw (dots) and 6 Hz zero-lag filtered (lines) angles and angular velocities", "gait_fig4_2");

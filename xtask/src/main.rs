@@ -6,6 +6,7 @@
 //! report's order. Bad input exits with code 2 and one clear line; other failures exit 1.
 
 mod cli;
+mod dynamics;
 mod fk;
 mod gait;
 mod make_fixtures;
@@ -13,6 +14,7 @@ mod plot;
 mod pso_bench;
 mod report;
 mod reproduce;
+mod sizing;
 mod workspace;
 
 use std::process::ExitCode;
@@ -36,12 +38,18 @@ enum Cmd {
     Fk(fk::Args),
     /// Monte Carlo workspace of a DH chain or of the robot's leg (report eq. 2.6, Fig. 2.3).
     Workspace(workspace::Args),
+    /// Planar dynamics at one state: D, C q̇, G and q̈ (report eq. 3.26).
+    Dyn(dynamics::Args),
+    /// Export the planar 9-DOF model as URDF (docs/model.md).
+    ExportUrdf(dynamics::UrdfArgs),
     /// Gait events, stance/stride statistics, cycles and Fig. 4.2 plots of an OpenSim IK file.
     Gait(gait::Args),
     /// One PSO run on a benchmark function (report §4.1, eq. 4.2-4.3, Table 4.1 presets).
     PsoBench(pso_bench::Args),
     /// Derive fixtures/gait/* (mean stride, stance GRF) from ../shared/data.
     MakeFixtures(make_fixtures::Args),
+    /// Motor sizing by inverse dynamics of gait data (report §1.3-1.4), checked against OpenSim.
+    Sizing(sizing::Args),
 }
 
 fn main() -> ExitCode {
@@ -58,9 +66,12 @@ fn main() -> ExitCode {
         Cmd::Reproduce(a) => reproduce::run(&a),
         Cmd::Fk(a) => fk::run(&a),
         Cmd::Workspace(a) => workspace::run(&a),
+        Cmd::Dyn(a) => dynamics::run(&a),
+        Cmd::ExportUrdf(a) => dynamics::run_export_urdf(&a),
         Cmd::Gait(a) => gait::run(&a),
         Cmd::PsoBench(a) => pso_bench::run(&a),
         Cmd::MakeFixtures(a) => make_fixtures::run(&a),
+        Cmd::Sizing(a) => sizing::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -18,9 +18,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow};
 use biped_gait::{
-    DEFAULT_CUTOFF_HZ, DEFAULT_MIN_PHASE_S, DEFAULT_THRESHOLD_N, FootEvents, Grf, LegLengths, ReadOptions, Stride,
-    Table, WriteOptions, events_from_force, mean_sd_of, normalise_interval, normalise_interval_smooth, read_storage,
-    storage_string, stride_stats, strides, strides_within,
+    DEFAULT_CUTOFF_HZ, DEFAULT_MIN_PHASE_S, DEFAULT_THRESHOLD_N, FootEvents, Grf, LegLengths,
+    ReadOptions, Stride, Table, WriteOptions, events_from_force, mean_sd_of, normalise_interval,
+    normalise_interval_smooth, read_storage, storage_string, stride_stats, strides, strides_within,
 };
 
 use crate::cli;
@@ -60,8 +60,18 @@ fn ankle_x(ik: &Table, side: &str, i: usize, legs: &LegLengths) -> Result<f64> {
 
 fn events(grf: &Grf) -> (FootEvents, FootEvents) {
     (
-        events_from_force(&grf.time, &grf.right.vertical_n(), DEFAULT_THRESHOLD_N, DEFAULT_MIN_PHASE_S),
-        events_from_force(&grf.time, &grf.left.vertical_n(), DEFAULT_THRESHOLD_N, DEFAULT_MIN_PHASE_S),
+        events_from_force(
+            &grf.time,
+            &grf.right.vertical_n(),
+            DEFAULT_THRESHOLD_N,
+            DEFAULT_MIN_PHASE_S,
+        ),
+        events_from_force(
+            &grf.time,
+            &grf.left.vertical_n(),
+            DEFAULT_THRESHOLD_N,
+            DEFAULT_MIN_PHASE_S,
+        ),
     )
 }
 
@@ -92,8 +102,13 @@ fn slope(t: &[f64], x: &[f64]) -> f64 {
 pub fn belt_speed(ik: &Table, side: &str, strides: &[Stride], legs: &LegLengths) -> Result<f64> {
     let mut v = Vec::new();
     for s in strides {
-        let (a, b) = (s.start_s + 0.15 * s.duration_s(), s.start_s + 0.45 * s.duration_s());
-        let idx: Vec<usize> = (0..ik.len()).filter(|&i| ik.time[i] >= a && ik.time[i] <= b).collect();
+        let (a, b) = (
+            s.start_s + 0.15 * s.duration_s(),
+            s.start_s + 0.45 * s.duration_s(),
+        );
+        let idx: Vec<usize> = (0..ik.len())
+            .filter(|&i| ik.time[i] >= a && ik.time[i] <= b)
+            .collect();
         if idx.len() < 3 {
             continue;
         }
@@ -105,7 +120,9 @@ pub fn belt_speed(ik: &Table, side: &str, strides: &[Stride], legs: &LegLengths)
         v.push(-slope(&t, &x));
     }
     if v.is_empty() {
-        return Err(anyhow!("no stance inside the IK record to estimate the belt speed"));
+        return Err(anyhow!(
+            "no stance inside the IK record to estimate the belt speed"
+        ));
     }
     Ok(v.iter().sum::<f64>() / v.len() as f64)
 }
@@ -147,7 +164,8 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     let (str_, stl) = (stride_stats(&sr, "right")?, stride_stats(&sl, "left")?);
     let stride_time = (str_.stride_time_s * sr.len() as f64 + stl.stride_time_s * sl.len() as f64)
         / (sr.len() + sl.len()) as f64;
-    let lphase = left_phase(&sr, &el).ok_or_else(|| anyhow!("no left heel strike inside a right stride"))?;
+    let lphase =
+        left_phase(&sr, &el).ok_or_else(|| anyhow!("no left heel strike inside a right stride"))?;
     let ir = strides_within(&ik.time, &sr);
     let il = strides_within(&ik.time, &sl);
     if ir.len() < 2 || il.len() < 2 {
@@ -229,7 +247,13 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     // Stance GRF (right foot).
     let stances: Vec<Stride> = sr
         .iter()
-        .filter_map(|s| s.toe_off_s.map(|to| Stride { start_s: s.start_s, end_s: to, toe_off_s: Some(to) }))
+        .filter_map(|s| {
+            s.toe_off_s.map(|to| Stride {
+                start_s: s.start_s,
+                end_s: to,
+                toe_off_s: Some(to),
+            })
+        })
         .collect();
     let fx: Vec<f64> = grf.right.force_n.iter().map(|f| f[0]).collect();
     let fy = grf.right.vertical_n();
@@ -242,14 +266,25 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
         let curve = (0..101)
             .map(|k| {
                 let tk = s.start_s + k as f64 / 100.0 * (s.end_s - s.start_s);
-                let i = grf.time.partition_point(|&x| x < tk).min(grf.time.len() - 1);
+                let i = grf
+                    .time
+                    .partition_point(|&x| x < tk)
+                    .min(grf.time.len() - 1);
                 let cop = grf.right.cop_m[i]
                     .or_else(|| grf.right.cop_m[i.saturating_sub(1)])
                     .or_else(|| grf.right.cop_m[(i + 1).min(grf.time.len() - 1)])
                     .ok_or_else(|| anyhow!("CoP masked at {tk:.4} s inside a stance"))?;
                 let tilt = ik.interpolate("pelvis_tilt", tk)?;
-                let hip = hip_centre(tilt, ik.interpolate("pelvis_tx", tk)?, ik.interpolate("pelvis_ty", tk)?);
-                let a = legs.ankle_from_hip(tilt, ik.interpolate("hip_flexion_r", tk)?, ik.interpolate("knee_angle_r", tk)?);
+                let hip = hip_centre(
+                    tilt,
+                    ik.interpolate("pelvis_tx", tk)?,
+                    ik.interpolate("pelvis_ty", tk)?,
+                );
+                let a = legs.ankle_from_hip(
+                    tilt,
+                    ik.interpolate("hip_flexion_r", tk)?,
+                    ik.interpolate("knee_angle_r", tk)?,
+                );
                 Ok(cop[0] - (hip[0] + a[0]))
             })
             .collect::<Result<Vec<f64>>>()?;
@@ -267,9 +302,13 @@ pub fn make(data: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     g.push("fy_sd_n", sfy)?;
     g.push("cop_x_sd_m", mc.sd)?;
     g.time_label = "stance_pct".into();
-    let stance_time = stances.iter().map(|s| s.end_s - s.start_s).sum::<f64>() / stances.len() as f64;
+    let stance_time =
+        stances.iter().map(|s| s.end_s - s.start_s).sum::<f64>() / stances.len() as f64;
     g.header = vec![
-        ("source".into(), "subject01 long/subject01_walk1_grf.mot right foot (cargo xtask make-fixtures)".into()),
+        (
+            "source".into(),
+            "subject01 long/subject01_walk1_grf.mot right foot (cargo xtask make-fixtures)".into(),
+        ),
         ("stances".into(), stances.len().to_string()),
         ("cop_stances".into(), ik_stances.len().to_string()),
         ("stance_time_s".into(), fmt(stance_time)),

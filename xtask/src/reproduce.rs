@@ -26,6 +26,8 @@ pub fn run(args: &Args) -> Result<()> {
     crate::workspace::reproduce(&mut rep)?;
     crate::pso_bench::reproduce(&mut rep)?;
     crate::gait::reproduce(&mut rep)?;
+    crate::dynamics::reproduce(&mut rep)?;
+    crate::sizing::reproduce(&mut rep)?;
     rep.write()?;
     eprintln!("report written to {}", args.out.join("report.md").display());
     Ok(())

@@ -42,6 +42,7 @@ mod mass;
 mod model;
 pub mod solve;
 mod urdf;
+mod validate;
 
 pub use bias::bias_forces;
 pub use data::{Data, State, check_finite};
@@ -61,3 +62,4 @@ pub use kinematics::{
 pub use mass::{com_jacobian_dot, coriolis_matrix, mass_matrix};
 pub use model::{Body, COORD_NAMES, Model, NB, NJ, NQ, to_array};
 pub use urdf::urdf;
+pub use validate::{Validation, validate};

@@ -30,7 +30,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("reference_pelvis_one_t", |b| {
         b.iter(|| black_box(r.pelvis(black_box(1.234))))
     });
-    for (name, n, dt) in [("60Hz_151", 151, 1.0 / 60.0), ("600Hz_1501", 1501, 1.0 / 600.0)] {
+    for (name, n, dt) in [
+        ("60Hz_151", 151, 1.0 / 60.0),
+        ("600Hz_1501", 1501, 1.0 / 600.0),
+    ] {
         let x = signal(n, dt);
         let mut ws = FilterWorkspace::default();
         let mut out = Vec::new();

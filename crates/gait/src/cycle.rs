@@ -2,9 +2,9 @@
 //! t_k = t_hs + (k/(N−1))·(t_next_hs − t_hs), k = 0…N−1 (N = 101: 0…100 % of the cycle) by
 //! linear interpolation; mean and sample standard deviation over strides at each k.
 
+use crate::deriv::derivatives;
 use crate::error::GaitError;
 use crate::events::Stride;
-use crate::deriv::derivatives;
 use crate::table::{interpolate_hermite, interpolate_linear};
 
 /// Points of a normalised cycle (0, 1, …, 100 %).
@@ -29,7 +29,13 @@ impl MeanCycle {
 }
 
 /// One interval of `(time, x)` resampled at `points` evenly spaced instants.
-pub fn normalise_interval(time: &[f64], x: &[f64], start_s: f64, end_s: f64, points: usize) -> Vec<f64> {
+pub fn normalise_interval(
+    time: &[f64],
+    x: &[f64],
+    start_s: f64,
+    end_s: f64,
+    points: usize,
+) -> Vec<f64> {
     (0..points)
         .map(|k| {
             let u = k as f64 / (points.max(2) - 1) as f64;
@@ -114,7 +120,8 @@ pub fn mean_sd_of(curves: &[Vec<f64>]) -> MeanCycle {
         let m = curves.iter().map(|c| c[k]).sum::<f64>() / n as f64;
         mean[k] = m;
         if n > 1 {
-            sd[k] = (curves.iter().map(|c| (c[k] - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+            sd[k] =
+                (curves.iter().map(|c| (c[k] - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
         }
     }
     MeanCycle {
@@ -125,6 +132,7 @@ pub fn mean_sd_of(curves: &[Vec<f64>]) -> MeanCycle {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
@@ -134,14 +142,27 @@ mod tests {
         let time: Vec<f64> = (0..=300).map(|i| i as f64 * 0.01).collect();
         let x: Vec<f64> = time.iter().map(|t| t % 1.0).collect();
         let s = [
-            Stride { start_s: 0.0, end_s: 0.999, toe_off_s: None },
-            Stride { start_s: 1.0, end_s: 1.999, toe_off_s: None },
+            Stride {
+                start_s: 0.0,
+                end_s: 0.999,
+                toe_off_s: None,
+            },
+            Stride {
+                start_s: 1.0,
+                end_s: 1.999,
+                toe_off_s: None,
+            },
         ];
         let m = mean_cycle(&time, &x, &s, 101, "ramp").unwrap();
         assert_eq!(m.n_strides, 2);
         assert_relative_eq!(m.mean[50], 0.4995, epsilon = 1e-9);
         assert_relative_eq!(m.sd[50], 0.0, epsilon = 1e-9);
-        let e = mean_cycle(&time, &x, &s[..1], 101, "ramp").unwrap_err().to_string();
-        assert!(e.contains("1 complete stride") && e.contains("at least 2"), "{e}");
+        let e = mean_cycle(&time, &x, &s[..1], 101, "ramp")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("1 complete stride") && e.contains("at least 2"),
+            "{e}"
+        );
     }
 }

@@ -188,14 +188,14 @@ pub fn local_maxima(time: &[f64], x: &[f64], w: usize) -> Vec<f64> {
     }
     for i in w..n - w {
         let window = &x[i - w..=i + w];
-        if window
-            .iter()
-            .enumerate()
-            .all(|(k, &v)| k == w || v < x[i])
-        {
+        if window.iter().enumerate().all(|(k, &v)| k == w || v < x[i]) {
             let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
             let den = a - 2.0 * b + c;
-            let off = if den.abs() > 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            let off = if den.abs() > 0.0 {
+                0.5 * (a - c) / den
+            } else {
+                0.0
+            };
             let h = time[i + 1] - time[i];
             out.push(time[i] + off.clamp(-0.5, 0.5) * h);
         }

@@ -66,9 +66,8 @@ impl Butterworth3 {
         let n = x.len().min(y.len());
         let [a0, a1, a2, a3] = self.a;
         let [_, b1, b2, b3] = self.b;
-        for i in 0..n.min(3) {
-            y[i] = x[i];
-        }
+        let k = n.min(3);
+        y[..k].copy_from_slice(&x[..k]);
         for i in 3..n {
             y[i] = a0 * x[i]
                 + a1 * x[i - 1]
@@ -82,7 +81,8 @@ impl Butterworth3 {
 
     /// Steady-state amplitude gain of the forward–backward filter at `f_hz`.
     pub fn filtfilt_gain(fc_hz: f64, dt_s: f64, f_hz: f64) -> f64 {
-        let r = (std::f64::consts::PI * f_hz * dt_s).tan() / (std::f64::consts::PI * fc_hz * dt_s).tan();
+        let r = (std::f64::consts::PI * f_hz * dt_s).tan()
+            / (std::f64::consts::PI * fc_hz * dt_s).tan();
         1.0 / (1.0 + r.powi(6))
     }
 }
@@ -167,6 +167,7 @@ pub fn lowpass_filtfilt(x: &[f64], dt_s: f64, cutoff_hz: f64) -> Result<Vec<f64>
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
@@ -210,12 +211,19 @@ mod tests {
                 assert_relative_eq!(y[i], g * x[i], epsilon = 1e-6);
             }
         }
-        assert_relative_eq!(Butterworth3::filtfilt_gain(6.0, dt, 6.0), 0.5, epsilon = 1e-12);
+        assert_relative_eq!(
+            Butterworth3::filtfilt_gain(6.0, dt, 6.0),
+            0.5,
+            epsilon = 1e-12
+        );
     }
 
     #[test]
     fn rejects_cutoff_above_nyquist() {
         let e = lowpass_filtfilt(&[0.0; 10], 1.0 / 60.0, 40.0).unwrap_err();
-        assert!(e.to_string().contains("below half the sampling rate"), "{e}");
+        assert!(
+            e.to_string().contains("below half the sampling rate"),
+            "{e}"
+        );
     }
 }

@@ -171,7 +171,9 @@ impl LoadMapping {
             } else {
                 return Err(at(
                     ef,
-                    format!("cannot tell the foot of body {body:?}; expected a name ending _r or _l"),
+                    format!(
+                        "cannot tell the foot of body {body:?}; expected a name ending _r or _l"
+                    ),
                 ));
             }
         }
@@ -276,7 +278,11 @@ impl Grf {
     /// Reads a force Storage; the map comes from `loads` if given, else from the `.xml` of
     /// the same stem beside the file if present, else from the labels
     /// ([`LoadMapping::guess`]).
-    pub fn from_files(mot: &Path, loads: Option<&Path>, threshold_n: f64) -> Result<Self, GaitError> {
+    pub fn from_files(
+        mot: &Path,
+        loads: Option<&Path>,
+        threshold_n: f64,
+    ) -> Result<Self, GaitError> {
         let table = crate::storage::read_storage(mot, &crate::storage::ReadOptions::default())?;
         let beside = mot.with_extension("xml");
         let map = match loads {

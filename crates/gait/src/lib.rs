@@ -61,8 +61,7 @@ pub use filter::{
 pub use grf::{DEFAULT_THRESHOLD_N, Foot, FootLoad, ForceColumns, Grf, LoadMapping};
 pub use legfk::LegLengths;
 pub use reference::{
-    JointState, MEAN_STRIDE_STO, OPENSIM_TO_ROBOT, PelvisState, ReferenceTrajectory,
-    STANCE_GRF_STO,
+    JointState, MEAN_STRIDE_STO, OPENSIM_TO_ROBOT, PelvisState, ReferenceTrajectory, STANCE_GRF_STO,
 };
 pub use scaling::{Scaling, TimeScaling};
 pub use spline::PeriodicSpline;

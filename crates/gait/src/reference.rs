@@ -65,7 +65,10 @@ pub struct ReferenceTrajectory {
 
 fn header_f64(t: &Table, key: &str) -> Result<f64, GaitError> {
     let v = t.header_value(key).ok_or_else(|| GaitError::Mismatch {
-        message: format!("{}: header entry `{key}=…` missing (mean-stride fixture)", t.origin),
+        message: format!(
+            "{}: header entry `{key}=…` missing (mean-stride fixture)",
+            t.origin
+        ),
     })?;
     v.parse::<f64>()
         .ok()
@@ -93,7 +96,11 @@ impl ReferenceTrajectory {
     /// The robot's reference: the embedded subject01 mean stride scaled to the report's
     /// robot keeping cadence ([`Scaling::report`]).
     pub fn default_robot() -> Result<Self, GaitError> {
-        Self::from_fixture_str(MEAN_STRIDE_STO, "fixtures/gait/mean_stride.sto", Scaling::report())
+        Self::from_fixture_str(
+            MEAN_STRIDE_STO,
+            "fixtures/gait/mean_stride.sto",
+            Scaling::report(),
+        )
     }
 
     /// The embedded mean stride with another scaling (e.g. [`Scaling::froude`],
@@ -133,7 +140,7 @@ impl ReferenceTrajectory {
         let stride_h = header_f64(t, "stride_time_s")?;
         let left_phase = header_f64(t, "left_phase")?;
         let speed_h = header_f64(t, "human_speed_mps")?;
-        if !(stride_h > 0.0) {
+        if stride_h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return Err(GaitError::InvalidParameter {
                 name: format!("{}: stride_time_s", t.origin),
                 value: stride_h,
@@ -217,7 +224,11 @@ impl ReferenceTrajectory {
         Some((
             [self.speed_mps * t + x, y, a],
             [self.speed_mps + xd * inv_t, yd * inv_t, ad * inv_t],
-            [xdd * inv_t * inv_t, ydd * inv_t * inv_t, add * inv_t * inv_t],
+            [
+                xdd * inv_t * inv_t,
+                ydd * inv_t * inv_t,
+                add * inv_t * inv_t,
+            ],
         ))
     }
 }

@@ -150,6 +150,7 @@ impl Scaling {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
@@ -164,11 +165,7 @@ mod tests {
         // Froude number v²/(gL) is preserved.
         let f = Scaling::froude();
         let v_r = f.speed(1.10);
-        assert_relative_eq!(
-            v_r * v_r / 1.28,
-            1.10 * 1.10 / 1.8034,
-            epsilon = 1e-12
-        );
+        assert_relative_eq!(v_r * v_r / 1.28, 1.10 * 1.10 / 1.8034, epsilon = 1e-12);
         // Stride length = speed × stride time scales as a length under both rules.
         for sc in [s, f] {
             assert_relative_eq!(

@@ -79,7 +79,7 @@ impl PeriodicSpline {
     #[inline]
     pub fn eval(&self, phi: f64) -> [f64; 3] {
         let n = self.y.len();
-        let s = phi.rem_euclid(1.0) * n as f64;
+        let s = (phi - phi.floor()) * n as f64;
         let i = (s.floor() as usize).min(n - 1);
         let u = s - i as f64;
         let j = (i + 1) % n;
@@ -98,6 +98,7 @@ impl PeriodicSpline {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;

@@ -27,7 +27,11 @@ impl StanceGrf {
     /// The embedded subject01 stance, scaled (forces × mass ratio, CoP ÷ λ, time × factor).
     pub fn embedded(scaling: Scaling) -> Result<Self, GaitError> {
         scaling.validate()?;
-        let t = parse_storage(STANCE_GRF_STO, "fixtures/gait/stance_grf.sto", &ReadOptions::default())?;
+        let t = parse_storage(
+            STANCE_GRF_STO,
+            "fixtures/gait/stance_grf.sto",
+            &ReadOptions::default(),
+        )?;
         let st = t
             .header_value("stance_time_s")
             .and_then(|v| v.parse::<f64>().ok())
@@ -36,8 +40,16 @@ impl StanceGrf {
             })?;
         Ok(StanceGrf {
             fraction: t.time.iter().map(|p| p / 100.0).collect(),
-            fx_n: t.column("fx_n")?.iter().map(|v| scaling.force(*v)).collect(),
-            fy_n: t.column("fy_n")?.iter().map(|v| scaling.force(*v)).collect(),
+            fx_n: t
+                .column("fx_n")?
+                .iter()
+                .map(|v| scaling.force(*v))
+                .collect(),
+            fy_n: t
+                .column("fy_n")?
+                .iter()
+                .map(|v| scaling.force(*v))
+                .collect(),
             cop_x_from_ankle_m: t
                 .column("cop_x_from_ankle_m")?
                 .iter()

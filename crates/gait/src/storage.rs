@@ -348,7 +348,11 @@ pub fn storage_string(table: &Table, name: &str, opts: &WriteOptions) -> String 
     let _ = writeln!(s, "version=1");
     let _ = writeln!(s, "nRows={}", table.len());
     let _ = writeln!(s, "nColumns={}", table.columns.len() + 1);
-    let _ = writeln!(s, "inDegrees={}", if opts.in_degrees { "yes" } else { "no" });
+    let _ = writeln!(
+        s,
+        "inDegrees={}",
+        if opts.in_degrees { "yes" } else { "no" }
+    );
     for (k, v) in &table.header {
         if !k.is_empty()
             && !matches!(

@@ -98,7 +98,7 @@ impl Table {
     /// An empty table with a time grid. Errors if `time` is not strictly increasing.
     pub fn new(origin: &str, time: Vec<f64>) -> Result<Self, GaitError> {
         for (i, w) in time.windows(2).enumerate() {
-            if !(w[1] > w[0]) {
+            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
                 return Err(GaitError::TimeNotIncreasing {
                     origin: origin.to_string(),
                     line: i + 2,
@@ -286,6 +286,7 @@ pub fn interpolate_hermite(xs: &[f64], ys: &[f64], dys: &[f64], x: f64) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -295,9 +296,18 @@ mod tests {
         assert_eq!(ColumnKind::from_label("pelvis_tilt"), ColumnKind::Angle);
         assert_eq!(ColumnKind::from_label("pelvis_tx"), ColumnKind::Translation);
         assert_eq!(ColumnKind::from_label("ground_force_vx"), ColumnKind::Other);
-        assert_eq!(ColumnKind::from_label("1_ground_torque_y"), ColumnKind::Other);
-        assert_eq!(ColumnKind::from_label("hip_flexion_r_moment"), ColumnKind::Other);
-        assert_eq!(ColumnKind::from_label("lumbar_extension"), ColumnKind::Angle);
+        assert_eq!(
+            ColumnKind::from_label("1_ground_torque_y"),
+            ColumnKind::Other
+        );
+        assert_eq!(
+            ColumnKind::from_label("hip_flexion_r_moment"),
+            ColumnKind::Other
+        );
+        assert_eq!(
+            ColumnKind::from_label("lumbar_extension"),
+            ColumnKind::Angle
+        );
     }
 
     #[test]
@@ -305,7 +315,10 @@ mod tests {
         let mut t = Table::new("x.sto", vec![0.0, 1.0]).unwrap();
         t.push("a", vec![1.0, 2.0]).unwrap();
         let e = t.column("b").unwrap_err().to_string();
-        assert!(e.contains("x.sto") && e.contains("\"b\"") && e.contains("available: a"), "{e}");
+        assert!(
+            e.contains("x.sto") && e.contains("\"b\"") && e.contains("available: a"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -327,7 +340,11 @@ mod tests {
         let ds: Vec<f64> = xs.iter().map(|&x| df(x)).collect();
         for k in 0..20 {
             let x = 0.1 * k as f64;
-            approx::assert_relative_eq!(interpolate_hermite(&xs, &ys, &ds, x), f(x), epsilon = 1e-12);
+            approx::assert_relative_eq!(
+                interpolate_hermite(&xs, &ys, &ds, x),
+                f(x),
+                epsilon = 1e-12
+            );
         }
     }
 }

@@ -2,6 +2,8 @@
 //! when absent). Expected numbers come from `shared/data/README.md`, measured there with
 //! another tool (events from the vertical GRF crossing 20 N on the 15 s file).
 
+#![allow(clippy::unwrap_used)]
+
 use std::path::{Path, PathBuf};
 
 use approx::assert_abs_diff_eq;
@@ -47,29 +49,57 @@ fn every_storage_file_parses() {
             }
         }
     }
-    assert_eq!(n, 6, "4 Storage files and 2 ExternalLoads files expected (README)");
+    assert_eq!(
+        n, 6,
+        "4 Storage files and 2 ExternalLoads files expected (README)"
+    );
 }
 
 #[test]
 fn ik_header_and_degrees() {
     let Some(d) = data() else { return };
-    let t = read_storage(&d.join("subject01/planar/subject01_walk_IK.mot"), &ReadOptions::default())
-        .unwrap();
+    let t = read_storage(
+        &d.join("subject01/planar/subject01_walk_IK.mot"),
+        &ReadOptions::default(),
+    )
+    .unwrap();
     // README: 0–2.5 s at 60 Hz, 151 rows, 10 data columns.
     assert_eq!(t.len(), 151);
     assert_eq!(t.columns.len(), 10);
     // First row printed as -29.10815989 deg, 0.61213494 m.
-    assert_abs_diff_eq!(t.column("hip_flexion_r").unwrap()[0], (-29.10815989f64).to_radians(), epsilon = 1e-12);
-    assert_abs_diff_eq!(t.column("pelvis_tx").unwrap()[0], 0.61213494, epsilon = 1e-12);
+    assert_abs_diff_eq!(
+        t.column("hip_flexion_r").unwrap()[0],
+        (-29.10815989f64).to_radians(),
+        epsilon = 1e-12
+    );
+    assert_abs_diff_eq!(
+        t.column("pelvis_tx").unwrap()[0],
+        0.61213494,
+        epsilon = 1e-12
+    );
     assert!(t.is_angle("knee_angle_r") && !t.is_angle("pelvis_ty"));
     // The 3-D IK has no inDegrees line but says "Angles are in degrees."
-    let t3 = read_storage(&d.join("subject01/long/subject01_walk1_ik.mot"), &ReadOptions::default())
-        .unwrap();
-    assert_abs_diff_eq!(t3.column("hip_flexion_r").unwrap()[0], 18.81715562f64.to_radians(), epsilon = 1e-12);
+    let t3 = read_storage(
+        &d.join("subject01/long/subject01_walk1_ik.mot"),
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    assert_abs_diff_eq!(
+        t3.column("hip_flexion_r").unwrap()[0],
+        18.81715562f64.to_radians(),
+        epsilon = 1e-12
+    );
     // Forces are never converted even with inDegrees=yes.
-    let g = read_storage(&d.join("subject01/planar/subject01_walk_grf.mot"), &ReadOptions::default())
-        .unwrap();
-    assert_abs_diff_eq!(g.column("ground_force_vy").unwrap()[0], 745.4661142, epsilon = 1e-9);
+    let g = read_storage(
+        &d.join("subject01/planar/subject01_walk_grf.mot"),
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    assert_abs_diff_eq!(
+        g.column("ground_force_vy").unwrap()[0],
+        745.4661142,
+        epsilon = 1e-9
+    );
 }
 
 #[test]
@@ -91,13 +121,20 @@ fn round_trip_is_exact_to_printed_precision() {
         let b = read_storage(&out, &ReadOptions::default()).unwrap();
         assert_eq!(a.names(), b.names());
         for (ca, cb) in a.columns.iter().zip(&b.columns) {
-            let unit = if ca.kind == ColumnKind::Angle { 1f64.to_radians() } else { 1.0 };
+            let unit = if ca.kind == ColumnKind::Angle {
+                1f64.to_radians()
+            } else {
+                1.0
+            };
             for (x, y) in ca.values.iter().zip(&cb.values) {
                 assert_abs_diff_eq!(x, y, epsilon = 0.5e-8 * unit * 1.0000001);
             }
         }
         // Shortest-exact formatting in radians: bit-identical.
-        let exact = WriteOptions { in_degrees: false, decimals: None };
+        let exact = WriteOptions {
+            in_degrees: false,
+            decimals: None,
+        };
         write_storage(&a, &out, &exact).unwrap();
         let c = read_storage(&out, &ReadOptions::default()).unwrap();
         assert_eq!(a.time, c.time);
@@ -123,8 +160,12 @@ fn heel_strikes_stance_and_stride_of_the_15_s_file() {
     let r = events_from_force(&g.time, &g.right.vertical_n(), 20.0, DEFAULT_MIN_PHASE_S);
     let l = events_from_force(&g.time, &g.left.vertical_n(), 20.0, DEFAULT_MIN_PHASE_S);
     // README: right and left heel strikes (printed to 1 ms).
-    let right = [0.618, 1.853, 3.078, 4.295, 5.528, 6.743, 7.962, 9.190, 10.398, 11.632, 12.870, 14.122];
-    let left = [1.247, 2.460, 3.677, 4.900, 6.147, 7.357, 8.578, 9.803, 11.022, 12.263, 13.492, 14.715];
+    let right = [
+        0.618, 1.853, 3.078, 4.295, 5.528, 6.743, 7.962, 9.190, 10.398, 11.632, 12.870, 14.122,
+    ];
+    let left = [
+        1.247, 2.460, 3.677, 4.900, 6.147, 7.357, 8.578, 9.803, 11.022, 12.263, 13.492, 14.715,
+    ];
     assert_eq!(r.heel_strikes_s.len(), 12, "{:?}", r.heel_strikes_s);
     assert_eq!(l.heel_strikes_s.len(), 12, "{:?}", l.heel_strikes_s);
     // One sample, plus half a unit of the README's last printed digit (1 ms): the README's
@@ -181,13 +222,21 @@ fn cop_is_masked_when_unloaded() {
 #[test]
 fn planar_files_events_and_kinematic_fallback() {
     let Some(d) = data() else { return };
-    let g = Grf::from_files(&d.join("subject01/planar/subject01_walk_grf.mot"), None, 20.0).unwrap();
+    let g = Grf::from_files(
+        &d.join("subject01/planar/subject01_walk_grf.mot"),
+        None,
+        20.0,
+    )
+    .unwrap();
     let r = events_from_force(&g.time, &g.right.vertical_n(), 20.0, DEFAULT_MIN_PHASE_S);
     // README: right heel strikes at 0.6183 s and 1.8533 s; left 1.2467 s and 2.4600 s.
     assert_abs_diff_eq!(r.heel_strikes_s[0], 0.6183, epsilon = 1.0 / 600.0);
     assert_abs_diff_eq!(r.heel_strikes_s[1], 1.8533, epsilon = 1.0 / 600.0);
-    let ik = read_storage(&d.join("subject01/planar/subject01_walk_IK.mot"), &ReadOptions::default())
-        .unwrap();
+    let ik = read_storage(
+        &d.join("subject01/planar/subject01_walk_IK.mot"),
+        &ReadOptions::default(),
+    )
+    .unwrap();
     let legs = LegLengths::subject01();
     let kr = events_from_kinematics(&ik, "r", &legs, 6.0).unwrap();
     let kl = events_from_kinematics(&ik, "l", &legs, 6.0).unwrap();
@@ -195,6 +244,9 @@ fn planar_files_events_and_kinematic_fallback() {
     // Zeni et al. (2008) report heel-strike errors of a few frames against force plates;
     // 50 ms (3 frames at 60 Hz) is the stated tolerance here.
     let near = |ev: &[f64], t: f64| ev.iter().any(|e| (e - t).abs() < 0.05);
-    assert!(near(&kr.heel_strikes_s, 0.6183) && near(&kr.heel_strikes_s, 1.8533), "{kr:?}");
+    assert!(
+        near(&kr.heel_strikes_s, 0.6183) && near(&kr.heel_strikes_s, 1.8533),
+        "{kr:?}"
+    );
     assert!(near(&kl.heel_strikes_s, 1.2467), "{kl:?}");
 }

@@ -1,6 +1,8 @@
 //! Filter, derivatives and the reference trajectory checked against closed forms and a
 //! second method (finite differences of the evaluated reference).
 
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)]
+
 use approx::assert_abs_diff_eq;
 use biped_gait::*;
 use rand_chacha::ChaCha8Rng;
@@ -11,13 +13,22 @@ use std::f64::consts::TAU;
 const SINES: [(f64, f64, f64); 3] = [(0.4, 0.82, 0.3), (0.15, 1.64, 1.1), (0.05, 2.46, -0.7)];
 
 fn f(t: f64) -> f64 {
-    SINES.iter().map(|(a, w, p)| a * (TAU * w * t + p).sin()).sum()
+    SINES
+        .iter()
+        .map(|(a, w, p)| a * (TAU * w * t + p).sin())
+        .sum()
 }
 fn df(t: f64) -> f64 {
-    SINES.iter().map(|(a, w, p)| a * TAU * w * (TAU * w * t + p).cos()).sum()
+    SINES
+        .iter()
+        .map(|(a, w, p)| a * TAU * w * (TAU * w * t + p).cos())
+        .sum()
 }
 fn ddf(t: f64) -> f64 {
-    SINES.iter().map(|(a, w, p)| -a * (TAU * w).powi(2) * (TAU * w * t + p).sin()).sum()
+    SINES
+        .iter()
+        .map(|(a, w, p)| -a * (TAU * w).powi(2) * (TAU * w * t + p).sin())
+        .sum()
 }
 
 fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
@@ -40,9 +51,13 @@ fn filtered_derivatives_of_noisy_sines_at_60_hz() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let sigma = 0.2f64.to_radians();
     let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let x: Vec<f64> = t.iter().map(|&t| f(t) + sigma * gaussian(&mut rng)).collect();
+    let x: Vec<f64> = t
+        .iter()
+        .map(|&t| f(t) + sigma * gaussian(&mut rng))
+        .collect();
     let d = derivatives(&x, dt, 6.0).unwrap();
-    let rms = |e: &dyn Fn(usize) -> f64| ((0..n).map(|i| e(i).powi(2)).sum::<f64>() / n as f64).sqrt();
+    let rms =
+        |e: &dyn Fn(usize) -> f64| ((0..n).map(|i| e(i).powi(2)).sum::<f64>() / n as f64).sqrt();
     let e_q = rms(&|i| d.q[i] - f(t[i]));
     let e_qd = rms(&|i| d.qd[i] - df(t[i]));
     let e_qdd = rms(&|i| d.qdd[i] - ddf(t[i]));
@@ -131,14 +146,22 @@ fn reference_matches_its_fixture_and_scaling() {
     }
     // Midway through the stride (50 %), node 50 exactly.
     let (q, _, _) = r.eval(0.5 * r.stride_time_s());
-    assert_abs_diff_eq!(q[1], fx.column("knee_angle_r").unwrap()[50], epsilon = 1e-12);
+    assert_abs_diff_eq!(
+        q[1],
+        fx.column("knee_angle_r").unwrap()[50],
+        epsilon = 1e-12
+    );
     // Keep-cadence: same stride time, speed ÷ λ; Froude: time × 1/√λ.
     let h = ReferenceTrajectory::embedded(Scaling::identity()).unwrap();
     let fr = ReferenceTrajectory::embedded(Scaling::froude()).unwrap();
     let lam = Scaling::report().length_ratio();
     assert_abs_diff_eq!(r.stride_time_s(), h.stride_time_s(), epsilon = 1e-12);
     assert_abs_diff_eq!(r.speed_mps() * lam, h.speed_mps(), epsilon = 1e-12);
-    assert_abs_diff_eq!(fr.stride_time_s() * lam.sqrt(), h.stride_time_s(), epsilon = 1e-12);
+    assert_abs_diff_eq!(
+        fr.stride_time_s() * lam.sqrt(),
+        h.stride_time_s(),
+        epsilon = 1e-12
+    );
     // Data README: stride ≈ 1.226 s, belt ≈ 1.10 m/s (foot markers; ours: stance ankle).
     assert_abs_diff_eq!(h.stride_time_s(), 1.226, epsilon = 0.002);
     assert_abs_diff_eq!(h.speed_mps(), 1.10, epsilon = 0.03);
@@ -160,7 +183,8 @@ fn stance_grf_scaled_by_weight() {
     let peak = h.fy_n.iter().cloned().fold(0.0, f64::max);
     let bw = 72.6 * 9.80665;
     assert!(peak > 1.0 * bw && peak < 1.3 * bw, "{}", peak / bw);
-    let impulse: f64 = h.fy_n.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum::<f64>() / 100.0 * h.stance_time_s;
+    let impulse: f64 =
+        h.fy_n.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum::<f64>() / 100.0 * h.stance_time_s;
     // Two stances per stride carry m·g·T (vertical momentum balance over a periodic stride).
     assert_abs_diff_eq!(2.0 * impulse / (bw * 1.226), 1.0, epsilon = 0.03);
 }

@@ -14,12 +14,16 @@
 pub mod error;
 pub mod human;
 pub mod inverse;
+pub mod lumbar;
 pub mod motor;
 pub mod osim;
 pub mod pipeline;
 pub mod prepare;
+pub mod robot;
 pub mod spline;
+pub mod stats;
 pub mod structure;
+pub mod summary;
 
 pub use error::SizingError;
 pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, scale_body};
@@ -28,3 +32,8 @@ pub use pipeline::{HumanId, HumanInputs, foot_mapping, human_inverse_dynamics, r
 pub use prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
 pub use osim::{AxisFunction, OsimBody, OsimFrame, OsimJoint, OsimModel, TransformAxis};
 pub use spline::SimmSpline;
+pub use robot::{RobotRecord, embedded_record, scale_human_record};
+pub use stats::{JOINT_NAMES, JointStats, joint_stats, residual_peaks};
+pub use motor::{Catalogue, Choice, DEFAULT_SAFETY_FACTOR, Demand, Motor, choose_motor};
+pub use summary::{Fea, Sizing, SizingOptions, size_robot};
+pub use structure::{BracketMargin, PROOF_STRENGTH_316_MPA, bracket_margin};

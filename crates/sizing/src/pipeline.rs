@@ -11,10 +11,11 @@
 use std::path::Path;
 
 use biped_dyn::{Data, Model, NQ};
-use biped_gait::{DEFAULT_CUTOFF_HZ, Grf, LoadMapping, ReadOptions, Table, read_storage};
+use biped_gait::{DEFAULT_CUTOFF_HZ, derivatives, Grf, LoadMapping, ReadOptions, Table, read_storage};
 
 use crate::error::SizingError;
 use crate::human::{HumanModel, HumanOptions};
+use crate::lumbar::lumbar_correction;
 use crate::inverse::{Loads, Motion, inverse_dynamics_series};
 use crate::osim::OsimModel;
 use crate::prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
@@ -59,6 +60,9 @@ pub struct HumanId {
     pub generalised: Vec<[f64; NQ]>,
     /// The force record (for events).
     pub grf: Grf,
+    /// OpenSim's lumbar moment, when the IK holds the lumbar coordinate (residuals are then
+    /// corrected for the lumbar motion, `crate::lumbar`).
+    pub lumbar_moment: Option<Vec<f64>>,
 }
 
 /// Reads the ExternalLoads map and checks that it names feet.
@@ -122,7 +126,19 @@ pub fn run_human(human: HumanModel, ik: &Table, grf: Grf, cutoff_hz: f64) -> Res
     let mut data = Data::new(&model);
     let mut generalised = Vec::new();
     inverse_dynamics_series(&model, &mut data, &motion, &loads, &mut generalised)?;
-    Ok(HumanId { human, motion, coordinates, loads, generalised, grf })
+    let lumbar_name = human.trunk_parts.lumbar_name.clone();
+    let lumbar_moment = if ik.has(&lumbar_name) {
+        let l = derivatives(ik.column(&lumbar_name)?, ik.mean_dt()?, cutoff_hz)?;
+        let mut out = Vec::with_capacity(motion.time.len());
+        for (k, i) in range.clone().enumerate() {
+            let m = &motion;
+            out.push(lumbar_correction(&human, &m.q[k], &m.qd[k], &m.qdd[k], [l.q[i], l.qd[i], l.qdd[i]], &mut generalised[k]));
+        }
+        Some(out)
+    } else {
+        None
+    };
+    Ok(HumanId { human, motion, coordinates, loads, generalised, grf, lumbar_moment })
 }
 
 impl HumanId {
@@ -146,6 +162,9 @@ impl HumanId {
         for (k, c) in cols.into_iter().enumerate() {
             let suffix = if k == 1 || k == 2 { "force" } else { "moment" };
             t.push_kind(&format!("{}_{suffix}", names[k]), biped_gait::ColumnKind::Other, c)?;
+        }
+        if let Some(l) = &self.lumbar_moment {
+            t.push_kind(&format!("{}_moment", self.human.trunk_parts.lumbar_name), biped_gait::ColumnKind::Other, l.clone())?;
         }
         Ok(t)
     }
