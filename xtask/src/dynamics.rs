@@ -92,7 +92,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let mut data = Data::new(&model);
     compute_terms(&model, &mut data, &q, &qd);
-    let qdd = solve_accelerations(&mut data, &tau).map_err(bad)?;
+    let qdd = solve_accelerations(&model, &mut data, &tau).map_err(bad)?;
     let d = data.mass_matrix_rows();
     if args.json {
         cli::print_json(&json!({
@@ -130,10 +130,10 @@ struct Sample {
     contact: ContactData,
 }
 
-/// Drop-and-stand: the robot released 1 cm above flat ground in the balanced lean. With
-/// `ankle_strategy`, hips and knees are held by a stiff PD at zero and the ankles by a PD on
-/// the shank's absolute angle (plus a mild joint PD); without, every joint is a stiff PD to
-/// the pose (locked joints). RK4, dt = 1e-4 s. Returns the samples every `every` steps and
+/// Drop-and-stand: the robot released 1 cm above flat ground. With `ankle_strategy`, in the
+/// balanced lean, hips and knees held by a stiff PD at zero and the ankles by a PD on the
+/// shank's absolute angle (plus a mild joint PD); without, upright (q = 0) with every joint
+/// a stiff PD to zero (locked joints). RK4, dt = 1e-4 s. Returns the samples every `every` steps and
 /// the time at which the trunk pitch left ±0.5 rad (a fall), if it did.
 fn drop_and_stand(
     model: &Model,
@@ -143,7 +143,11 @@ fn drop_and_stand(
     every: usize,
 ) -> Result<(Vec<Sample>, Option<f64>, f64)> {
     let mut data = Data::new(model);
-    let (phi, q0) = balanced_stance(model, &mut data, 0.01);
+    let (phi, q0) = if ankle_strategy {
+        balanced_stance(model, &mut data, 0.01)
+    } else {
+        (0.0, model.standing_configuration(0.01))
+    };
     let mut contact = FootContact::new(cm);
     let mut forces =
         |m: &Model, d: &Data, t: f64, q: &[f64; NQ], qd: &[f64; NQ], out: &mut [f64; NQ]| {
@@ -388,21 +392,21 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         "ankle strategy",
     );
     sec.row(
-        "Locked joints (stiff PD on every joint, no ankle strategy)",
+        "Locked joints (upright zero pose, stiff PD 3000/30 on every joint)",
         "—",
         match locked_fell {
             Some(t) => format!("tips over at {t:.2} s"),
             None => "stands".into(),
         },
-        "soft spheres: support rotational stiffness Σ k_i a_i² < M g h",
+        "soft spheres: support rotational stiffness Σ k_i a_i² ≈ 340 < M g h ≈ 440 N·m/rad",
     );
     sec.text(format!(
         "Drop-and-stand: the default robot released with its spheres 1 cm above flat ground, \
          leaning {:.2}° forward about the ankles so that its COM is over the middle of the heel \
          and toe spheres. Hips and knees are held by a PD (3000 N·m/rad, 30 N·m·s/rad) at zero; \
          each ankle by an ankle strategy: τ = 3000·(θ_shank − θ_ref) + 600·θ̇_shank on the shank's \
-         absolute angle plus a joint PD (300, 5). With every joint locked by the same stiff PD \
-         the robot tips backwards: on these soft spheres the support behaves as a rotational \
+         absolute angle plus a joint PD (300, 5). Upright (q = 0) with every joint locked by a \
+         stiff PD (3000, 30) the robot tips backwards (row above): on these soft spheres the support behaves as a rotational \
          spring Σ k_i a_i² ≈ 340 N·m/rad, below M·g·h ≈ 440 N·m/rad. RK4, dt = 1e-4 s.",
         phi.to_degrees()
     ));

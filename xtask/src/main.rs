@@ -15,6 +15,7 @@ mod pso_bench;
 mod report;
 mod reproduce;
 mod sizing;
+mod walk;
 mod workspace;
 
 use std::process::ExitCode;
@@ -50,6 +51,8 @@ enum Cmd {
     MakeFixtures(make_fixtures::Args),
     /// Motor sizing by inverse dynamics of gait data (report §1.3-1.4), checked against OpenSim.
     Sizing(sizing::Args),
+    /// Walking simulation: PD tracking with online PSO gains (report §4.1, §4.3), report or supported mode.
+    Walk(walk::Args),
 }
 
 fn main() -> ExitCode {
@@ -72,6 +75,7 @@ fn main() -> ExitCode {
         Cmd::PsoBench(a) => pso_bench::run(&a),
         Cmd::MakeFixtures(a) => make_fixtures::run(&a),
         Cmd::Sizing(a) => sizing::run(&a),
+        Cmd::Walk(a) => walk::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

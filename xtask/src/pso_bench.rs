@@ -221,7 +221,8 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         });
     }
     Figure::grid(panels, 2).save(&rep.out, "pso_convergence")?;
-    let fig44 = fig_4_4_standin(rep, m, n_report)?;
+    let (fig44, clustering) = fig_4_4_standin(rep, m, n_report)?;
+    let k3 = (3.0 / rep.number("pso.iteration_s")?.f64()?).round() as usize;
 
     let cells: Vec<(String, String)> = [
         "pso.dim",
@@ -308,6 +309,17 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
             format!("{seeds} seeds, m = {m}"),
         );
     }
+    for c in &clustering {
+        s.row(
+            format!("Fig. 4.4 stand-in, {}: particles within 5 % of the range of the global best (gain 4)", c.variant.name()),
+            "nearly all after 3 s",
+            format!(
+                "{:.0} % at iteration {k3} (3 s), {:.0} % at {n_report}; {:.0} % of all coordinates on a bound at the end",
+                100.0 * c.near_at_3s, 100.0 * c.near_at_end, 100.0 * c.pinned
+            ),
+            "quadratic stand-in cost on [0, 120]^12, seed 0 (not the walking loss)",
+        );
+    }
     s.figure(
         "Best cost against iteration (log scale): report preset vs velocity-limited and standard presets",
         "pso_convergence",
@@ -317,13 +329,27 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
     Ok(())
 }
 
+/// How tightly the swarm gathers around its global best (stand-in for Fig. 4.4).
+struct Clustering {
+    variant: Variant,
+    /// Share of particles within 5 % of the range of the global best in gain 4, after 3 s
+    /// of the report's online scheme (15 iterations of 0.2 s).
+    near_at_3s: f64,
+    /// The same after the last iteration.
+    near_at_end: f64,
+    /// Share of all coordinates exactly on a bound after the last iteration.
+    pinned: f64,
+}
+
 /// Stand-in for the report's Fig. 4.4: coordinate 4 (left-hip K_P in the report's gain
 /// order) of every particle per iteration, on the gain box [0, 120]¹² with a quadratic
 /// cost centred at 40 (not the walking loss), for the report preset and constriction.
-fn fig_4_4_standin(rep: &Report, m: usize, n: usize) -> Result<String> {
+fn fig_4_4_standin(rep: &Report, m: usize, n: usize) -> Result<(String, Vec<Clustering>)> {
+    let k3 = ((3.0 / rep.number("pso.iteration_s")?.f64()?).round() as usize).clamp(1, n);
     let bounds = Bounds::uniform(12, 0.0, 120.0)?;
     let cost = |x: &[f64]| x.iter().map(|g| (g - 40.0).powi(2)).sum::<f64>();
     let mut panels = Vec::new();
+    let mut clustering = Vec::new();
     for v in [Variant::Report, Variant::Constriction] {
         let cfg = Config {
             record_positions: true,
@@ -335,6 +361,27 @@ fn fig_4_4_standin(rep: &Report, m: usize, n: usize) -> Result<String> {
             .history
             .coordinate(3)
             .ok_or_else(|| anyhow::anyhow!("positions were not recorded"))?;
+        let near = |k: usize| {
+            let g = out.history.records[k - 1].best_x[3];
+            coord[k - 1]
+                .iter()
+                .filter(|&&x| (x - g).abs() <= 6.0)
+                .count() as f64
+                / m as f64
+        };
+        let last = swarm.ask();
+        let pinned = last
+            .as_flat()
+            .iter()
+            .filter(|&&x| x == 0.0 || x == 120.0)
+            .count() as f64
+            / last.as_flat().len() as f64;
+        clustering.push(Clustering {
+            variant: v,
+            near_at_3s: near(k3),
+            near_at_end: near(coord.len()),
+            pinned,
+        });
         let pts: Vec<(f64, f64)> = coord
             .iter()
             .enumerate()
@@ -361,8 +408,9 @@ fn fig_4_4_standin(rep: &Report, m: usize, n: usize) -> Result<String> {
         });
     }
     Figure::grid(panels, 2).save(&rep.out, "pso_fig44_standin")?;
-    Ok(format!(
+    let caption = format!(
         "Stand-in for Fig. 4.4: every particle's 4th gain over {n} iterations on [0, 120]^12 \
          with a quadratic cost centred at 40 (not the walking loss)"
-    ))
+    );
+    Ok((caption, clustering))
 }

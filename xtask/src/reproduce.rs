@@ -28,6 +28,7 @@ pub fn run(args: &Args) -> Result<()> {
     crate::gait::reproduce(&mut rep)?;
     crate::dynamics::reproduce(&mut rep)?;
     crate::sizing::reproduce(&mut rep)?;
+    crate::walk::reproduce(&mut rep)?;
     rep.write()?;
     eprintln!("report written to {}", args.out.join("report.md").display());
     Ok(())

@@ -2,6 +2,7 @@
 //! Hunt–Crossley spheres with joint PD torques (the evaluation every PSO particle runs),
 //! with semi-implicit Euler (1 evaluation), explicit Euler and RK4 (4 evaluations), and of
 //! the contact evaluation alone. Numbers in `docs/performance-dyn.md`.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -28,10 +29,17 @@ fn benches(c: &mut Criterion) {
             qg
         })
     });
-    for (name, method) in [
-        ("semi-implicit Euler", Method::SemiImplicitEuler),
-        ("explicit Euler", Method::ExplicitEuler),
-        ("RK4", Method::Rk4),
+    let tree = model.clone().with_solver(biped_dyn::solve::Solver::TreeLtl);
+    for (name, method, model) in [
+        ("semi-implicit Euler", Method::SemiImplicitEuler, &model),
+        ("explicit Euler", Method::ExplicitEuler, &model),
+        ("RK4", Method::Rk4, &model),
+        (
+            "semi-implicit Euler, tree LTL solve",
+            Method::SemiImplicitEuler,
+            &tree,
+        ),
+        ("RK4, tree LTL solve", Method::Rk4, &tree),
     ] {
         let integ = Integrator::new(method, 1e-4).unwrap();
         let mut contact = FootContact::new(&cm);
@@ -49,7 +57,7 @@ fn benches(c: &mut Criterion) {
                     q: black_box(q0),
                     qd: black_box(qd0),
                 };
-                step(&model, &mut data, &integ, &mut s, &mut forces).unwrap();
+                step(model, &mut data, &integ, &mut s, &mut forces).unwrap();
                 s
             })
         });

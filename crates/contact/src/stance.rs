@@ -28,7 +28,7 @@ pub fn leaning_pose(model: &Model, lean_rad: f64, ground_m: f64) -> [f64; NQ] {
 /// sphere centres, and the pose (see [`leaning_pose`]). Bisection on [−0.5, 0.5] rad.
 pub fn balanced_stance(model: &Model, data: &mut Data, ground_m: f64) -> (f64, [f64; NQ]) {
     let target = 0.5 * (model.heel_m[0] + model.toe_m[0]);
-    let mut offset = |phi: f64, data: &mut Data| {
+    let offset = |phi: f64, data: &mut Data| {
         let q = leaning_pose(model, phi, ground_m);
         kinematics(model, data, &q, &[0.0; NQ]);
         center_of_mass(model, data)[0] - data.joint_pos_m[2][0] - target

@@ -3,6 +3,7 @@
 //! peak exactly μs at vt, odd in the slip velocity, against the slip), clamping before
 //! friction, static penetration (F/k)^(2/3), and the restitution of a sphere dropped at low
 //! speed, e ≈ 1 − c·v_in (Hunt & Crossley 1975: α = 3(1 − e)/(2 v_in) with α = 1.5 c).
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 use approx::assert_relative_eq;
 use biped_contact::{

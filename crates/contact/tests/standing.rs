@@ -3,6 +3,7 @@
 //! checked against independent closed forms: the normal forces carry the weight (ΣF_N = Mg),
 //! the heel/toe split follows the lever rule about the whole-body COM, and each sphere's
 //! penetration is (F/k)^(2/3).
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 use approx::assert_relative_eq;
 use biped_contact::{

@@ -2,13 +2,13 @@
 //! D + Cq̇ + G assembly, forward dynamics, one RK4 / semi-implicit Euler step with PD
 //! torques, and the 9×9 Cholesky solve with faer (our `solve` module) against nalgebra's
 //! fixed-size Cholesky. Numbers in `docs/performance-dyn.md`.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 #![allow(missing_docs)]
 
 use std::hint::black_box;
 
 use biped_dyn::{
-    Data, Integrator, Method, Model, NQ, State, bias_forces, forward_dynamics, kinematics,
-    mass_matrix, step,
+    Data, Integrator, Method, Model, NQ, State, bias_forces, forward_dynamics, kinematics, step,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -23,12 +23,18 @@ fn benches(c: &mut Criterion) {
         b.iter(|| kinematics(&model, &mut data, black_box(&Q), black_box(&QD)))
     });
     kinematics(&model, &mut data, &Q, &QD);
-    c.bench_function("assemble D + Cq̇ + G (after kinematics)", |b| {
-        b.iter(|| {
-            mass_matrix(&model, black_box(&mut data));
-            bias_forces(&model, black_box(&mut data));
-        })
+    c.bench_function("assemble D + Cq̇ + G, composite (after kinematics)", |b| {
+        b.iter(|| biped_dyn::composite_terms(&model, black_box(&mut data)))
     });
+    c.bench_function(
+        "assemble D + Cq̇ + G, body sum of eq. 3.27 (after kinematics)",
+        |b| {
+            b.iter(|| {
+                biped_dyn::mass_matrix_body_sum(&model, black_box(&mut data));
+                bias_forces(&model, black_box(&mut data));
+            })
+        },
+    );
     c.bench_function(
         "forward dynamics (kinematics + D, Cq̇, G + faer LLᵀ solve)",
         |b| {
@@ -73,6 +79,13 @@ fn benches(c: &mut Criterion) {
             let mut x = black_box(rhs);
             biped_dyn::solve::cholesky_solve_in_place(black_box(&a), &mut l, &mut x, &mut scratch)
                 .unwrap();
+            x
+        })
+    });
+    c.bench_function("9x9 solve: tree LTL (Featherstone, sparse)", |b| {
+        b.iter(|| {
+            let mut x = black_box(rhs);
+            biped_dyn::solve::tree_ltl_solve_in_place(black_box(&a), &mut l, &mut x).unwrap();
             x
         })
     });

@@ -2,30 +2,36 @@
 //! q̈ = D⁻¹ (Q − C q̇ − G) and Q = D q̈ + C q̇ + G, with Q = τ_joint + J_GRFᵀ F_GRF
 //! (eq. 3.20–3.24) supplied by the caller.
 
-use crate::bias::bias_forces;
 use crate::data::Data;
 use crate::error::DynError;
 use crate::kinematics::kinematics;
-use crate::mass::mass_matrix;
 use crate::model::{Model, NQ};
 use crate::solve;
 
 /// Kinematics, D, C q̇ and G at (q, q̇), all written into `data`.
 pub fn compute_terms(model: &Model, data: &mut Data, q: &[f64; NQ], qd: &[f64; NQ]) {
     kinematics(model, data, q, qd);
-    mass_matrix(model, data);
-    bias_forces(model, data);
+    crate::composite::composite_terms(model, data);
 }
 
 /// Solves D q̈ = Q − C q̇ − G with the D, C q̇, G already in `data` (after
 /// [`compute_terms`]); the result is returned and kept in `data.qdd`.
-pub fn solve_accelerations(data: &mut Data, q_gen: &[f64; NQ]) -> Result<[f64; NQ], DynError> {
+pub fn solve_accelerations(
+    model: &Model,
+    data: &mut Data,
+    q_gen: &[f64; NQ],
+) -> Result<[f64; NQ], DynError> {
     let mut rhs = [0.0; NQ];
     for i in 0..NQ {
         rhs[i] = q_gen[i] - data.cqd[i] - data.g[i];
     }
-    solve::cholesky_solve_in_place(&data.d, &mut data.llt, &mut rhs, &mut data.stack)
-        .map_err(|pivot| DynError::NotPositiveDefinite { pivot, t: 0.0 })?;
+    match model.solver {
+        solve::Solver::Faer => {
+            solve::cholesky_solve_in_place(&data.d, &mut data.llt, &mut rhs, &mut data.stack)
+        }
+        solve::Solver::TreeLtl => solve::tree_ltl_solve_in_place(&data.d, &mut data.llt, &mut rhs),
+    }
+    .map_err(|pivot| DynError::NotPositiveDefinite { pivot, t: 0.0 })?;
     data.qdd = rhs;
     Ok(rhs)
 }
@@ -40,7 +46,7 @@ pub fn forward_dynamics(
     q_gen: &[f64; NQ],
 ) -> Result<[f64; NQ], DynError> {
     compute_terms(model, data, q, qd);
-    solve_accelerations(data, q_gen)
+    solve_accelerations(model, data, q_gen)
 }
 
 /// Inverse dynamics: the generalised forces Q = D q̈ + C q̇ + G that produce `qdd`

@@ -140,7 +140,7 @@ pub fn accelerations(
     force.add(model, data, t, q, qd, &mut qf);
     check_finite("Q", &qf, t)?;
     data.q_force = qf;
-    solve_accelerations(data, &qf).map_err(|e| match e {
+    solve_accelerations(model, data, &qf).map_err(|e| match e {
         DynError::NotPositiveDefinite { pivot, .. } => DynError::NotPositiveDefinite { pivot, t },
         other => other,
     })
@@ -169,7 +169,7 @@ pub fn step(
     state.check_finite()?;
     let a1 = accelerations(model, data, t, &q, &qd, force)?;
     let kinetic_j = kinetic_energy(model, data);
-    if !(kinetic_j <= integ.max_kinetic_energy_j) {
+    if kinetic_j.is_nan() || kinetic_j > integ.max_kinetic_energy_j {
         return Err(DynError::EnergyRunaway {
             t,
             kinetic_j,

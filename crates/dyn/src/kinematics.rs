@@ -30,6 +30,8 @@ fn cross_z(w: f64, d: [f64; 2]) -> [f64; 2] {
 
 /// Fills the kinematic fields of `data` at (q, q̇): body angles and rates, joint points,
 /// COM positions, velocities, Jacobians and J̇q̇.
+// Indexed loops mirror the equations (body j, joint k) across several parallel arrays.
+#[allow(clippy::needless_range_loop)]
 pub fn kinematics(model: &Model, data: &mut Data, q: &[f64; NQ], qd: &[f64; NQ]) {
     // Body angles, eq. 3.5 (left leg with errata 1).
     let th = [

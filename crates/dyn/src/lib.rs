@@ -32,6 +32,7 @@
 //! ```
 
 mod bias;
+mod composite;
 mod data;
 mod dynamics;
 mod energy;
@@ -45,6 +46,7 @@ mod urdf;
 mod validate;
 
 pub use bias::bias_forces;
+pub use composite::composite_terms;
 pub use data::{Data, State, check_finite};
 pub use dynamics::{
     compute_terms, forward_dynamics, inverse_dynamics, joint_torque_vector, solve_accelerations,
@@ -59,7 +61,7 @@ pub use kinematics::{
     add_point_force, angle_jacobian, center_of_mass, kinematics, point_bias_acceleration,
     point_jacobian, point_position, point_velocity,
 };
-pub use mass::{com_jacobian_dot, coriolis_matrix, mass_matrix};
+pub use mass::{com_jacobian_dot, coriolis_matrix, mass_matrix, mass_matrix_body_sum};
 pub use model::{Body, COORD_NAMES, Model, NB, NJ, NQ, to_array};
 pub use urdf::urdf;
 pub use validate::{Validation, validate};

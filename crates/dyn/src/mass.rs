@@ -19,8 +19,15 @@ fn body_columns(j: usize) -> ([usize; 6], usize) {
 }
 
 /// Assembles D(q) into `data.d` (full symmetric, column-major) from the kinematics in `data`
-/// (call [`crate::kinematics`] first).
+/// (call [`crate::kinematics`] first), by the composite form ([`crate::composite_terms`],
+/// which also refreshes `data.cqd` and `data.g`).
 pub fn mass_matrix(model: &Model, data: &mut Data) {
+    crate::composite::composite_terms(model, data);
+}
+
+/// D(q) as the body-by-body sum of eq. 3.27, Σ_j I_j Jθ_jᵀJθ_j + m_j J_jᵀJ_j, into `data.d`
+/// (a cross-check of the composite form; same result to rounding).
+pub fn mass_matrix_body_sum(model: &Model, data: &mut Data) {
     let d = &mut data.d;
     *d = [0.0; NQ * NQ];
     for j in 0..NB {

@@ -111,6 +111,8 @@ pub struct Model {
     pub sphere_radius_m: f64,
     /// Hip centre height above flat ground when standing straight, spheres just touching, m.
     pub standing_hip_height_m: f64,
+    /// Factorisation of D used by the forward dynamics (default faer).
+    pub solver: crate::solve::Solver,
 }
 
 impl Model {
@@ -143,7 +145,14 @@ impl Model {
             toe_m: robot.contact.toe_m,
             sphere_radius_m: robot.contact.radius_m,
             standing_hip_height_m: robot.standing_hip_height_m(),
+            solver: crate::solve::Solver::Faer,
         })
+    }
+
+    /// The same model with another factorisation of D ([`crate::solve::Solver`]).
+    pub fn with_solver(mut self, solver: crate::solve::Solver) -> Self {
+        self.solver = solver;
+        self
     }
 
     /// Whether rotational coordinate `i` (index into q) turns body `body`.

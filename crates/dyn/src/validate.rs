@@ -100,6 +100,7 @@ fn energies(robot: &biped_model::Robot, q: &[f64; NQ], qd: &[f64; NQ]) -> (f64, 
 }
 
 /// Measures every residual at `samples` states drawn from `seed`.
+#[allow(clippy::needless_range_loop)]
 pub fn validate(
     robot: &biped_model::Robot,
     model: &Model,

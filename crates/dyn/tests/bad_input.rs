@@ -1,5 +1,6 @@
 //! Bad input gives a typed error, never a panic: a non-physical robot, a wrong-length q, a
 //! non-finite state (with its time), a step size ≤ 0, an energy runaway.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 use biped_dyn::{DynError, Integrator, Method, Model, NQ, State, step, to_array};
 

@@ -2,6 +2,7 @@
 //! external force is the weight), RK4 conserves the mechanical energy (drift < 1e-8 relative
 //! over 1 s at dt = 1e-4), the angular momentum about the COM is conserved (no external
 //! moment about the COM), and the COM follows y0 + v0 t − ½ g t² (closed form).
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 mod common;
 

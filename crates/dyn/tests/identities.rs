@@ -2,6 +2,7 @@
 //! definite, Ḋ − 2C skew-symmetric (Ḋ by central finite differences along q̇), J and J̇q̇
 //! against finite differences of the COM positions, point Jacobians against finite
 //! differences, T = ½ q̇ᵀ D q̇ against the sum over bodies (eq. 3.4). Seeds fixed.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 mod common;
 
@@ -172,5 +173,49 @@ fn kinetic_energy_is_half_qd_d_qd() {
         let dq = d_times(&data, &qd);
         let quad: f64 = 0.5 * (0..NQ).map(|i| qd[i] * dq[i]).sum::<f64>();
         assert_relative_eq!(kinetic_energy(&model, &data), quad, max_relative = 1e-12);
+    }
+}
+
+#[test]
+fn tree_ltl_and_faer_give_the_same_accelerations() {
+    // Two factorisations (dense faer LLᵀ, sparse Featherstone LTL) of the same D, and D q̈
+    // reproducing the right-hand side.
+    let (_, model, mut data) = setup();
+    let tree = model.clone().with_solver(biped_dyn::solve::Solver::TreeLtl);
+    let mut r = rng(6);
+    for _ in 0..100 {
+        let q = random_q(&mut r);
+        let qd = random_qd(&mut r);
+        let tau: [f64; NQ] = std::array::from_fn(|_| 100.0 * (uniform(&mut r) - 0.5));
+        let a = biped_dyn::forward_dynamics(&model, &mut data, &q, &qd, &tau).unwrap();
+        let b = biped_dyn::forward_dynamics(&tree, &mut data, &q, &qd, &tau).unwrap();
+        let back = biped_dyn::inverse_dynamics(&model, &mut data, &q, &qd, &b);
+        for i in 0..NQ {
+            assert_relative_eq!(a[i], b[i], epsilon = 1e-9, max_relative = 1e-10);
+            assert_relative_eq!(back[i], tau[i], epsilon = 1e-9);
+        }
+    }
+}
+
+#[test]
+fn composite_assembly_equals_body_sum_of_eq_3_27() {
+    // Two assemblies of the same sums: composite (default) vs body by body (eq. 3.27), and
+    // the composite C q̇, G vs the Jacobian projections of bias.rs.
+    let (_, model, mut data) = setup();
+    let mut r = rng(7);
+    for _ in 0..100 {
+        let q = random_q(&mut r);
+        let qd = random_qd(&mut r);
+        compute_terms(&model, &mut data, &q, &qd);
+        let (d1, c1, g1) = (data.d, data.cqd, data.g);
+        biped_dyn::mass_matrix_body_sum(&model, &mut data);
+        biped_dyn::bias_forces(&model, &mut data);
+        for i in 0..NQ * NQ {
+            assert_relative_eq!(d1[i], data.d[i], epsilon = 1e-12);
+        }
+        for i in 0..NQ {
+            assert_relative_eq!(c1[i], data.cqd[i], epsilon = 1e-11);
+            assert_relative_eq!(g1[i], data.g[i], epsilon = 1e-11);
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! A dynamics step allocates nothing (Model/Data split): a counting global allocator
 //! (stats_alloc) around 1000 RK4 and Euler steps with a PD torque closure. The only test in
 //! this binary, so no other test allocates meanwhile.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 use biped_dyn::{Data, Integrator, Method, Model, State, step};
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};

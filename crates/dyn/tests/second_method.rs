@@ -7,6 +7,7 @@
 //! (eq. 3.5, errata 1), velocities by forward-mode dual numbers (exact derivatives of those
 //! positions along q̇). Since T is quadratic in q̇, its q̇-derivatives by differences of unit
 //! size are exact up to rounding; the q-derivatives use central differences (h = 1e-5).
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 mod common;
 

@@ -204,6 +204,44 @@ fn sr_start(e: &FootEvents) -> f64 {
 }
 
 #[test]
+fn load_mappings_from_xml_guess_and_explicit_agree() {
+    let Some(d) = data() else { return };
+    let mot = d.join("subject01/long/subject01_walk1_grf.mot");
+    let t = read_storage(&mot, &ReadOptions::default()).unwrap();
+    // The 15 s XML names the torque prefix `ground_torque` (no underscore): `_x` is tried.
+    let xml = LoadMapping::from_external_loads(&d.join("subject01/long/subject01_walk1_grf.xml"))
+        .unwrap();
+    assert_eq!(xml.right.body, "calcn_r");
+    assert_eq!(xml.left.force, "l_ground_force_v");
+    let a = Grf::from_table(&t, &xml, 20.0).unwrap();
+    let b = Grf::from_table(&t, &LoadMapping::guess(&t).unwrap(), 20.0).unwrap();
+    let c = Grf::from_table(
+        &t,
+        &LoadMapping::explicit(
+            ("ground_force_v", "ground_force_p", "ground_torque_"),
+            ("l_ground_force_v", "l_ground_force_p", "l_ground_torque_"),
+        ),
+        20.0,
+    )
+    .unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a, c);
+    // Free torques were read (the file's ground_torque_y is non-zero in stance).
+    assert!(a.right.torque_nm.iter().any(|m| m[1].abs() > 1.0));
+    // The 2.5 s file equals the first 2.5 s of the 15 s file (data README).
+    let p = Grf::from_files(
+        &d.join("subject01/planar/subject01_walk_grf.mot"),
+        None,
+        20.0,
+    )
+    .unwrap();
+    for i in 0..p.time.len() {
+        assert_eq!(p.right.force_n[i], a.right.force_n[i]);
+        assert_eq!(p.left.force_n[i], a.left.force_n[i]);
+    }
+}
+
+#[test]
 fn cop_is_masked_when_unloaded() {
     let Some(d) = data() else { return };
     let g = long_grf(&d);

@@ -1,5 +1,81 @@
-//! Criterion benches of the walking simulation (filled in below).
+//! Criterion benches of the walking simulation: one 2 ms particle window (20 explicit-Euler
+//! steps with contact and PD), the whole 10 s run with its swarm (online scheme, supported
+//! mode, which walks the full 10 s; and the report mode, which falls at ≈ 0.85 s), and the
+//! snapshot variant on 1 and 2 threads (the 100 parallel rollouts of one iteration, and a
+//! 1 s walk with 20 ms windows). Numbers in `docs/performance-sim.md`.
+
+use std::hint::black_box;
+
+use biped_sim::{
+    Gains, Mode, NoObserver, Plant, Rollout, Scheme, WalkConfig, Workspace, evaluate_from_snapshot,
+    rollout, walk,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
-fn bench(_c: &mut Criterion) {}
-criterion_group!(benches, bench);
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool")
+}
+
+fn window(c: &mut Criterion) {
+    for mode in [Mode::Report, Mode::Supported] {
+        let plant = Plant::default_robot(mode).expect("plant");
+        let mut ws = Workspace::new(&plant);
+        let s0 = plant.initial_state(0.3);
+        let g = Gains::uniform(60.0, 5.0);
+        c.bench_function(&format!("particle_window_2ms_{}", mode.name()), |b| {
+            b.iter(|| black_box(rollout(&plant, &mut ws, black_box(&s0), &g, 20)))
+        });
+    }
+}
+
+fn whole_run(c: &mut Criterion) {
+    let mut group = c.benchmark_group("walk_10s_online");
+    group.sample_size(10);
+    let one = pool(1);
+    for mode in [Mode::Supported, Mode::Report] {
+        let plant = Plant::default_robot(mode).expect("plant");
+        let cfg = WalkConfig::report(10.0, 1);
+        group.bench_function(mode.name(), |b| {
+            b.iter(|| one.install(|| black_box(walk(&plant, &cfg, &mut NoObserver).expect("walk"))))
+        });
+    }
+    group.finish();
+}
+
+fn snapshot(c: &mut Criterion) {
+    let plant = Plant::default_robot(Mode::Supported).expect("plant");
+    let cfg = WalkConfig {
+        scheme: Scheme::Snapshot,
+        window_s: 0.02,
+        ..WalkConfig::report(1.0, 1)
+    };
+    let swarm = cfg.swarm().expect("swarm");
+    let positions = swarm.ask().as_flat().to_vec();
+    let s0 = plant.initial_state(0.3);
+    let mut group = c.benchmark_group("snapshot");
+    group.sample_size(10);
+    for threads in [1, 2] {
+        let p = pool(threads);
+        let mut wss: Vec<Workspace> = (0..100).map(|_| Workspace::new(&plant)).collect();
+        let mut out = vec![Rollout::Diverged; 100];
+        group.bench_function(format!("eval_100x20ms_{threads}t"), |b| {
+            b.iter(|| {
+                p.install(|| {
+                    evaluate_from_snapshot(&plant, &mut wss, &s0, &positions, 200, &mut out)
+                        .expect("evaluate")
+                });
+                black_box(&out);
+            })
+        });
+        group.bench_function(format!("walk_1s_window20ms_{threads}t"), |b| {
+            b.iter(|| p.install(|| black_box(walk(&plant, &cfg, &mut NoObserver).expect("walk"))))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, window, whole_run, snapshot);
 criterion_main!(benches);

@@ -80,7 +80,7 @@ pub const DEFAULT_MAX_JOINT_RATE_RADPS: f64 = 200.0;
 /// Whether any of the six joint rates (q̇[3..9]) exceeds `limit` (or is not finite).
 #[inline]
 pub fn joint_rate_runaway(qd: &[f64; 9], limit: f64) -> bool {
-    qd[3..].iter().any(|v| !(v.abs() <= limit))
+    qd[3..].iter().any(|v| v.is_nan() || v.abs() > limit)
 }
 
 #[cfg(test)]
@@ -96,15 +96,28 @@ mod tests {
         q[2] = 1.04;
         assert_eq!(detect_fall(&c, &q), None);
         q[2] = -1.05;
-        assert!(matches!(detect_fall(&c, &q), Some(FallReason::TrunkPitch(_))));
+        assert!(matches!(
+            detect_fall(&c, &q),
+            Some(FallReason::TrunkPitch(_))
+        ));
         q[2] = 0.0;
         q[1] = 0.39;
-        assert!(matches!(detect_fall(&c, &q), Some(FallReason::HipHeight(_))));
+        assert!(matches!(
+            detect_fall(&c, &q),
+            Some(FallReason::HipHeight(_))
+        ));
         let mut qd = [0.0; 9];
         qd[0] = 1e6; // trunk translation is not a joint rate
         assert!(!joint_rate_runaway(&qd, 200.0));
         qd[8] = f64::NAN;
         assert!(joint_rate_runaway(&qd, 200.0));
-        assert!(FallCriteria { max_pitch_rad: 0.0, min_hip_height_m: 0.4 }.validate().is_err());
+        assert!(
+            FallCriteria {
+                max_pitch_rad: 0.0,
+                min_hip_height_m: 0.4
+            }
+            .validate()
+            .is_err()
+        );
     }
 }

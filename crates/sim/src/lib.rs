@@ -38,9 +38,11 @@ mod record;
 mod schedule;
 mod snapshot;
 mod stats;
+mod stick;
 pub mod support;
 mod target;
 
+pub use biped_dyn::{Data, Model};
 pub use error::SimError;
 pub use fall::{FallCriteria, FallReason, detect_fall};
 pub use ground::{FeetForces, default_contact, feet_forces};
@@ -55,6 +57,7 @@ pub use schedule::{
 };
 pub use snapshot::{Rollout, evaluate_from_snapshot, rollout, run_snapshot};
 pub use stats::TrackingStats;
+pub use stick::{StickFigure, stick_figure};
 pub use support::ResidualGains;
 pub use target::{Target, lowest_sphere_centre};
 

@@ -45,7 +45,13 @@ pub(crate) struct Live<'a, O: Observer> {
 }
 
 impl<'a, O: Observer> Live<'a, O> {
-    pub fn new(plant: &'a Plant, obs: &'a mut O, seconds: f64, stop_on_fall: bool, gains: Gains) -> Self {
+    pub fn new(
+        plant: &'a Plant,
+        obs: &'a mut O,
+        seconds: f64,
+        stop_on_fall: bool,
+        gains: Gains,
+    ) -> Self {
         let state = plant.initial_state(0.0);
         let total = crate::schedule::steps_in(seconds, plant.dt());
         Live {
@@ -79,7 +85,9 @@ impl<'a, O: Observer> Live<'a, O> {
 
     /// Whether the walk is over (time spent, fallen or aborted).
     pub fn done(&self) -> bool {
-        self.remaining() == 0 || (self.stop_on_fall && self.outcome.fall.is_some()) || self.outcome.aborted
+        self.remaining() == 0
+            || (self.stop_on_fall && self.outcome.fall.is_some())
+            || self.outcome.aborted
     }
 
     /// One live step with `gains`.
@@ -131,7 +139,11 @@ impl<'a, O: Observer> Live<'a, O> {
             }
             k += 1;
         }
-        Window::Cost(if k == 0 { f64::INFINITY } else { sum / k as f64 })
+        Window::Cost(if k == 0 {
+            f64::INFINITY
+        } else {
+            sum / k as f64
+        })
     }
 
     /// Runs the rest of the walk with fixed gains; a divergence there aborts the walk.
@@ -140,7 +152,8 @@ impl<'a, O: Observer> Live<'a, O> {
         while !self.done() {
             if let LiveStep::Diverged(d) = self.step(gains, Slot::Fixed) {
                 self.outcome.live_divergences += 1;
-                self.outcome.note(format!("with fixed gains: {}", d.describe()));
+                self.outcome
+                    .note(format!("with fixed gains: {}", d.describe()));
                 self.outcome.aborted = true;
             }
         }

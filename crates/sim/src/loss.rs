@@ -132,14 +132,39 @@ mod tests {
             alpha: 1.0,
             beta: 0.0,
         };
-        assert_relative_eq!(loss_sample(&w, &[1.0; 6], &[9.0; 6]), 6f64.sqrt(), epsilon = 1e-15);
+        assert_relative_eq!(
+            loss_sample(&w, &[1.0; 6], &[9.0; 6]),
+            6f64.sqrt(),
+            epsilon = 1e-15
+        );
     }
 
     #[test]
     fn bad_weights_are_refused() {
-        assert!(LossWeights { alpha: -1.0, beta: 0.1 }.validate().is_err());
-        assert!(LossWeights { alpha: 0.0, beta: 0.0 }.validate().is_err());
-        assert!(LossWeights { alpha: f64::NAN, beta: 0.1 }.validate().is_err());
+        assert!(
+            LossWeights {
+                alpha: -1.0,
+                beta: 0.1
+            }
+            .validate()
+            .is_err()
+        );
+        assert!(
+            LossWeights {
+                alpha: 0.0,
+                beta: 0.0
+            }
+            .validate()
+            .is_err()
+        );
+        assert!(
+            LossWeights {
+                alpha: f64::NAN,
+                beta: 0.1
+            }
+            .validate()
+            .is_err()
+        );
         assert!(LossWeights::default().validate().is_ok());
     }
 }

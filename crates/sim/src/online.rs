@@ -9,8 +9,6 @@
 //! from the state the previous one left, so costs are not comparable, and 20 steps are far
 //! shorter than the PD loop's response.
 
-use biped_pso::Swarm;
-
 use crate::error::SimError;
 use crate::live::{Live, Window};
 use crate::pd::Gains;
@@ -24,9 +22,15 @@ pub fn run_online<O: Observer>(
     obs: &mut O,
 ) -> Result<WalkOutcome, SimError> {
     cfg.validate(plant.dt())?;
-    let mut swarm = Swarm::new(WalkConfig::bounds()?, cfg.swarm_config())?;
+    let mut swarm = cfg.swarm()?;
     let first = Gains::from_slice(swarm.best_position())?;
-    let mut live = Live::new(plant, obs, cfg.seconds, cfg.stop_on_fall, cfg.fixed_gains.unwrap_or(first));
+    let mut live = Live::new(
+        plant,
+        obs,
+        cfg.seconds,
+        cfg.stop_on_fall,
+        cfg.fixed_gains.unwrap_or(first),
+    );
     if let Some(g) = cfg.fixed_gains {
         live.run_fixed(&g);
         return Ok(live.finish());

@@ -17,7 +17,8 @@ pub const NJOINT: usize = 6;
 /// Number of gains: six K_P then six K_D (report Table 4.1, D = 12).
 pub const NGAIN: usize = 2 * NJOINT;
 /// Names of the tracked joints in the report's order.
-pub const JOINT_NAMES: [&str; NJOINT] = ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"];
+pub const JOINT_NAMES: [&str; NJOINT] =
+    ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"];
 /// Default torque limit of every joint, N·m (the report's 100 N·m motor, §1.3).
 pub const DEFAULT_TORQUE_LIMIT_NM: f64 = 100.0;
 /// Gain bounds of the swarm, report §4.1: every gain in [0, 120].
@@ -224,10 +225,16 @@ mod tests {
         assert_eq!(g.kp, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
         assert_eq!(g.kd, [6.0, 7.0, 8.0, 9.0, 10.0, 11.0]);
         assert_eq!(g.to_array().to_vec(), x);
-        assert!(matches!(Gains::from_slice(&x[..11]), Err(SimError::WrongLength { got: 11, .. })));
+        assert!(matches!(
+            Gains::from_slice(&x[..11]),
+            Err(SimError::WrongLength { got: 11, .. })
+        ));
         let mut bad = x.clone();
         bad[4] = -1.0;
-        assert!(matches!(Gains::from_slice(&bad), Err(SimError::BadSetting { .. })));
+        assert!(matches!(
+            Gains::from_slice(&bad),
+            Err(SimError::BadSetting { .. })
+        ));
         let mut cfg = PdConfig::default();
         cfg.torque_limit_nm[2] = 0.0;
         assert!(cfg.validate().is_err());

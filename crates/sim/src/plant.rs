@@ -15,7 +15,6 @@ use biped_dyn::{DynError, Integrator, Method, Model, State, step};
 
 use crate::error::SimError;
 use crate::fall::{FallCriteria, joint_rate_runaway};
-use biped_contact::{ContactData, ContactModel, contact_forces};
 use crate::loss::LossWeights;
 use crate::pd::{
     Derivative, Gains, NJOINT, PdConfig, error_rate_finite_difference, error_rate_measured,
@@ -23,6 +22,7 @@ use crate::pd::{
 };
 use crate::support::{ResidualGains, residual_force};
 use crate::target::Target;
+use biped_contact::{ContactData, ContactModel, contact_forces};
 
 /// Which experiment runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -184,7 +184,10 @@ impl Plant {
         if !(config.max_joint_rate_radps.is_finite() && config.max_joint_rate_radps > 0.0) {
             return Err(SimError::BadSetting {
                 field: "max_joint_rate_radps".into(),
-                message: format!("must be a finite number > 0, got {}", config.max_joint_rate_radps),
+                message: format!(
+                    "must be a finite number > 0, got {}",
+                    config.max_joint_rate_radps
+                ),
             });
         }
         let integ = Integrator::new(config.method, config.dt_s)?
@@ -252,9 +255,8 @@ impl Plant {
         let (tau, clipped) = pd_torque(gains, &s.e, &ed, &cfg.pd.torque_limit_nm);
         let mut clipped_mask = 0u8;
         if clipped > 0 {
-            for j in 0..NJOINT {
-                let raw = gains.kp[j] * s.e[j] + gains.kd[j] * ed[j];
-                if raw.abs() > cfg.pd.torque_limit_nm[j] {
+            for (j, (kp, kd)) in gains.kp.iter().zip(&gains.kd).enumerate() {
+                if (kp * s.e[j] + kd * ed[j]).abs() > cfg.pd.torque_limit_nm[j] {
                     clipped_mask |= 1 << j;
                 }
             }
@@ -264,7 +266,13 @@ impl Plant {
             Mode::Report => [0.0; 3],
             Mode::Supported => {
                 let (b, bd) = self.target.trunk(t);
-                residual_force(&cfg.residual, &s.dyn_state.q[..3], &s.dyn_state.qd[..3], &b, &bd)
+                residual_force(
+                    &cfg.residual,
+                    &s.dyn_state.q[..3],
+                    &s.dyn_state.qd[..3],
+                    &b,
+                    &bd,
+                )
             }
         };
         let contact = &self.contact;
@@ -284,7 +292,13 @@ impl Plant {
             contact_forces(contact, m, d, cdata, out);
         };
         let mut next = s.dyn_state;
-        if let Err(e) = step(&self.model, &mut ws.data, &self.integ, &mut next, &mut force) {
+        if let Err(e) = step(
+            &self.model,
+            &mut ws.data,
+            &self.integ,
+            &mut next,
+            &mut force,
+        ) {
             return Err(Divergence { t, source: Some(e) });
         }
         if joint_rate_runaway(&next.qd, cfg.max_joint_rate_radps) {

@@ -113,9 +113,16 @@ impl<'a> Recorder<'a> {
 }
 
 impl Observer for Recorder<'_> {
-    fn on_step(&mut self, s: &SimState, info: &StepInfo, ws: &Workspace, gains: &Gains, slot: Slot) {
+    fn on_step(
+        &mut self,
+        s: &SimState,
+        info: &StepInfo,
+        ws: &Workspace,
+        gains: &Gains,
+        slot: Slot,
+    ) {
         self.count += 1;
-        if (self.count - 1) % self.every != 0 {
+        if !(self.count - 1).is_multiple_of(self.every) {
             return;
         }
         let st = &s.dyn_state;

@@ -58,6 +58,8 @@ pub struct WalkConfig {
     pub stop_on_fall: bool,
     /// Run with these gains and no swarm (for comparisons and tests).
     pub fixed_gains: Option<Gains>,
+    /// Start the first particles here instead of at random (the rest stay random).
+    pub warm_start: Vec<Gains>,
 }
 
 impl WalkConfig {
@@ -74,6 +76,7 @@ impl WalkConfig {
             advance_s: 0.2,
             stop_on_fall: true,
             fixed_gains: None,
+            warm_start: Vec::new(),
         }
     }
 
@@ -84,17 +87,26 @@ impl WalkConfig {
             message,
         };
         if !(self.seconds.is_finite() && self.seconds > 0.0 && self.seconds <= 3600.0) {
-            return Err(bad("seconds", format!("must be in (0, 3600] s, got {}", self.seconds)));
+            return Err(bad(
+                "seconds",
+                format!("must be in (0, 3600] s, got {}", self.seconds),
+            ));
         }
         if self.particles == 0 || self.iterations == 0 {
             return Err(bad(
                 "particles, iterations",
-                format!("need >= 1 each, got {} and {}", self.particles, self.iterations),
+                format!(
+                    "need >= 1 each, got {} and {}",
+                    self.particles, self.iterations
+                ),
             ));
         }
         for (f, v) in [("window_s", self.window_s), ("advance_s", self.advance_s)] {
-            if !(v.is_finite() && v >= dt * 0.999 && v <= self.seconds.max(dt)) {
-                return Err(bad(f, format!("must be between one step ({dt} s) and the walk, got {v}")));
+            if !(v.is_finite() && v >= dt * 0.999 && v <= 3600.0) {
+                return Err(bad(
+                    f,
+                    format!("must be between one step ({dt} s) and 3600 s, got {v}"),
+                ));
             }
         }
         Ok(())
@@ -111,6 +123,20 @@ impl WalkConfig {
         c.update = self.update;
         c.record_positions = true;
         c
+    }
+
+    /// The swarm: random start in the bounds (Table 4.1), warm-started particles first.
+    pub fn swarm(&self) -> Result<biped_pso::Swarm, SimError> {
+        let starts: Vec<Vec<f64>> = self
+            .warm_start
+            .iter()
+            .map(|g| g.to_array().to_vec())
+            .collect();
+        Ok(biped_pso::Swarm::with_warm_start(
+            Self::bounds()?,
+            self.swarm_config(),
+            &starts,
+        )?)
     }
 
     /// The gain box of §4.1, [0, 120]¹².

@@ -13,7 +13,6 @@
 //! falls. If the live advance with the global best diverges, the divergence rule of
 //! [`crate::live`] applies (revert to the snapshot, clock at the advance's end).
 
-use biped_pso::Swarm;
 use rayon::prelude::*;
 
 use crate::error::SimError;
@@ -45,7 +44,13 @@ impl Rollout {
 }
 
 /// Rolls `gains` out for `n` steps from `start` (not changed) with the buffers `ws`.
-pub fn rollout(plant: &Plant, ws: &mut Workspace, start: &SimState, gains: &Gains, n: u64) -> Rollout {
+pub fn rollout(
+    plant: &Plant,
+    ws: &mut Workspace,
+    start: &SimState,
+    gains: &Gains,
+    n: u64,
+) -> Rollout {
     let mut s = *start;
     let mut sum = 0.0;
     for _ in 0..n {
@@ -97,9 +102,15 @@ pub fn run_snapshot<O: Observer>(
     obs: &mut O,
 ) -> Result<WalkOutcome, SimError> {
     cfg.validate(plant.dt())?;
-    let mut swarm = Swarm::new(WalkConfig::bounds()?, cfg.swarm_config())?;
+    let mut swarm = cfg.swarm()?;
     let first = Gains::from_slice(swarm.best_position())?;
-    let mut live = Live::new(plant, obs, cfg.seconds, cfg.stop_on_fall, cfg.fixed_gains.unwrap_or(first));
+    let mut live = Live::new(
+        plant,
+        obs,
+        cfg.seconds,
+        cfg.stop_on_fall,
+        cfg.fixed_gains.unwrap_or(first),
+    );
     if let Some(g) = cfg.fixed_gains {
         live.run_fixed(&g);
         return Ok(live.finish());
@@ -118,7 +129,14 @@ pub fn run_snapshot<O: Observer>(
         let snap = live.state;
         positions.clear();
         positions.extend_from_slice(swarm.ask().as_flat());
-        evaluate_from_snapshot(plant, &mut workspaces, &snap, &positions, window, &mut results)?;
+        evaluate_from_snapshot(
+            plant,
+            &mut workspaces,
+            &snap,
+            &positions,
+            window,
+            &mut results,
+        )?;
         for (c, r) in costs.iter_mut().zip(&results) {
             *c = r.cost();
             match r {
@@ -138,7 +156,8 @@ pub fn run_snapshot<O: Observer>(
                 LiveStep::Fell => break,
                 LiveStep::Diverged(d) => {
                     live.outcome.live_divergences += 1;
-                    live.outcome.note(format!("live advance with gbest: {}", d.describe()));
+                    live.outcome
+                        .note(format!("live advance with gbest: {}", d.describe()));
                     live.revert(&snap, n);
                     break;
                 }

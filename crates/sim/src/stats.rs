@@ -76,12 +76,21 @@ impl TrackingStats {
 
     /// Mean loss sample over the walk (eq. 4.4 over the whole run).
     pub fn mean_loss(&self) -> f64 {
-        if self.n == 0 { 0.0 } else { self.sum_loss / self.n as f64 }
+        if self.n == 0 {
+            0.0
+        } else {
+            self.sum_loss / self.n as f64
+        }
     }
 
     /// Fraction of steps with a clipped torque per joint.
     pub fn clipped_fraction(&self) -> [f64; NJOINT] {
-        self.clipped_steps
-            .map(|c| if self.n == 0 { 0.0 } else { c as f64 / self.n as f64 })
+        self.clipped_steps.map(|c| {
+            if self.n == 0 {
+                0.0
+            } else {
+                c as f64 / self.n as f64
+            }
+        })
     }
 }

@@ -73,9 +73,22 @@ mod tests {
     fn spring_damper_by_hand() {
         // 1e6·(0.8 − 0.7994) + 1.55e4·(0 − (−0.01)) = 600 + 155 = 755 N on y.
         let g = ResidualGains::default();
-        let f = residual_force(&g, &[0.0, 0.7994, 0.0], &[0.0, -0.01, 0.0], &[0.0, 0.8, 0.0], &[0.0; 3]);
+        let f = residual_force(
+            &g,
+            &[0.0, 0.7994, 0.0],
+            &[0.0, -0.01, 0.0],
+            &[0.0, 0.8, 0.0],
+            &[0.0; 3],
+        );
         assert_relative_eq!(f[1], 755.0, epsilon = 1e-6);
         assert_relative_eq!(f[0], 0.0);
-        assert!(ResidualGains { k: [-1.0, 0.0, 0.0], d: [0.0; 3] }.validate().is_err());
+        assert!(
+            ResidualGains {
+                k: [-1.0, 0.0, 0.0],
+                d: [0.0; 3]
+            }
+            .validate()
+            .is_err()
+        );
     }
 }

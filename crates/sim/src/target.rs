@@ -27,6 +27,7 @@ pub struct Target {
     reference: ReferenceTrajectory,
     touch: PeriodicSpline,
     sink_m: f64,
+    stretch: f64,
 }
 
 /// Lowest foot-sphere centre height (m) with the hip at the origin, for trunk pitch `pitch`
@@ -48,7 +49,11 @@ pub fn lowest_sphere_centre(model: &Model, data: &mut Data, pitch: f64, joints: 
 impl Target {
     /// Builds the target from a reference (which must carry a pelvis path) for `model`,
     /// sinking the feet `sink_m` (≥ 0, m) into the ground.
-    pub fn new(model: &Model, reference: ReferenceTrajectory, sink_m: f64) -> Result<Self, SimError> {
+    pub fn new(
+        model: &Model,
+        reference: ReferenceTrajectory,
+        sink_m: f64,
+    ) -> Result<Self, SimError> {
         if !(sink_m.is_finite() && (0.0..0.05).contains(&sink_m)) {
             return Err(SimError::BadSetting {
                 field: "support.sink_m".into(),
@@ -64,7 +69,10 @@ impl Target {
         for i in 0..TOUCH_SAMPLES {
             let t = period * i as f64 / TOUCH_SAMPLES as f64;
             let (qj, _, _) = reference.eval(t);
-            let pitch = reference.pelvis(t).map(|p| p.0[2]).ok_or(SimError::NoPelvisPath)?;
+            let pitch = reference
+                .pelvis(t)
+                .map(|p| p.0[2])
+                .ok_or(SimError::NoPelvisPath)?;
             let low = lowest_sphere_centre(model, &mut data, pitch, &qj);
             nodes.push(model.sphere_radius_m - low);
         }
@@ -73,7 +81,21 @@ impl Target {
             reference,
             touch,
             sink_m,
+            stretch: 1.0,
         })
+    }
+
+    /// The same target played `factor` (≥ 1) times slower: q(t/factor), q̇/factor,
+    /// q̈/factor² (a slow reference for tests and checks).
+    pub fn slowed(mut self, factor: f64) -> Result<Self, SimError> {
+        if !(factor.is_finite() && factor >= 1.0) {
+            return Err(SimError::BadSetting {
+                field: "target.slowdown".into(),
+                message: format!("must be a finite number >= 1, got {factor}"),
+            });
+        }
+        self.stretch = factor;
+        Ok(self)
     }
 
     /// The underlying joint reference.
@@ -84,17 +106,30 @@ impl Target {
     /// q, q̇, q̈ of the six joints at `t`.
     #[inline]
     pub fn joints(&self, t: f64) -> JointState {
-        self.reference.eval(t)
+        if self.stretch == 1.0 {
+            return self.reference.eval(t);
+        }
+        let k = 1.0 / self.stretch;
+        let (q, qd, qdd) = self.reference.eval(t * k);
+        (q, qd.map(|v| v * k), qdd.map(|v| v * k * k))
     }
 
     /// Trunk path (x_UB, y_UB, q_UB) and its rate at `t`: x and pitch of the reference's
     /// pelvis, y the touch height minus the sink.
     #[inline]
     pub fn trunk(&self, t: f64) -> ([f64; 3], [f64; 3]) {
+        let k = 1.0 / self.stretch;
+        let t = t * k;
         let inv = 1.0 / self.reference.stride_time_s();
         let [y, yd, _] = self.touch.eval(t * inv);
-        let (p, pd, _) = self.reference.pelvis(t).unwrap_or(([0.0; 3], [0.0; 3], [0.0; 3]));
-        ([p[0], y - self.sink_m, p[2]], [pd[0], yd * inv, pd[2]])
+        let (p, pd, _) = self
+            .reference
+            .pelvis(t)
+            .unwrap_or(([0.0; 3], [0.0; 3], [0.0; 3]));
+        (
+            [p[0], y - self.sink_m, p[2]],
+            [pd[0] * k, yd * inv * k, pd[2] * k],
+        )
     }
 
     /// The sink of the feet into the ground, m.

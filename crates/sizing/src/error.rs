@@ -101,7 +101,9 @@ pub enum SizingError {
         body: String,
     },
     /// No external force maps to either foot.
-    #[error("{what}: no external force is applied to a foot (need at least one on calcn_r or calcn_l)")]
+    #[error(
+        "{what}: no external force is applied to a foot (need at least one on calcn_r or calcn_l)"
+    )]
     NoFootForces {
         /// Which ExternalLoads.
         what: String,

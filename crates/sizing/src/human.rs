@@ -20,7 +20,8 @@
 use biped_model::{ContactGeometry, Robot, Segment, Segments};
 
 use crate::error::SizingError;
-use crate::osim::{AxisFunction, OsimJoint, OsimModel};
+use crate::joints::{check_hinge, joint_err, knee_location, missing, pelvis_names, planar_joint};
+use crate::osim::OsimModel;
 
 /// Where the hinge of a spline-driven knee is placed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -106,89 +107,6 @@ pub struct TrunkParts {
     pub lumbar_name: String,
 }
 
-fn missing(m: &OsimModel, body: &str) -> SizingError {
-    SizingError::MissingBody {
-        origin: m.origin.clone(),
-        body: body.into(),
-        found: m.bodies.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", "),
-    }
-}
-
-fn joint_err(m: &OsimModel, j: &str, msg: impl Into<String>) -> SizingError {
-    SizingError::Joint {
-        origin: m.origin.clone(),
-        joint: j.into(),
-        message: msg.into(),
-    }
-}
-
-/// The joint whose child is `child`; it must have flat (zero) frame orientations.
-fn planar_joint<'a>(m: &'a OsimModel, child: &str) -> Result<&'a OsimJoint, SizingError> {
-    let j = m
-        .joint_to(child)
-        .ok_or_else(|| joint_err(m, &format!("(to {child})"), format!("no joint has `{child}` as its child body")))?;
-    for (which, f) in [("parent", &j.parent), ("child", &j.child)] {
-        if f.orientation_rad.iter().any(|a| a.abs() > 1e-9) {
-            return Err(joint_err(
-                m,
-                &j.name,
-                format!(
-                    "{which} frame orientation {:?} rad is not supported: the planar model needs \
-                     joint frames aligned with their bodies (orientation 0 0 0)",
-                    f.orientation_rad
-                ),
-            ));
-        }
-    }
-    Ok(j)
-}
-
-/// A 1-coordinate rotation about +z: PinJoint, or CustomJoint whose rotation1 is q about z.
-fn check_hinge(m: &OsimModel, j: &OsimJoint) -> Result<String, SizingError> {
-    let coord = j.coordinates.first().cloned().ok_or_else(|| joint_err(m, &j.name, "has no coordinate"))?;
-    match j.kind.as_str() {
-        "PinJoint" => Ok(coord),
-        "CustomJoint" => {
-            let r1 = j.transform.iter().find(|a| a.name == "rotation1");
-            let ok = r1.is_some_and(|a| {
-                a.axis == [0.0, 0.0, 1.0] && a.function == AxisFunction::Linear { a: 1.0, b: 0.0 }
-            });
-            if ok {
-                Ok(coord)
-            } else {
-                Err(joint_err(m, &j.name, "a CustomJoint must rotate by its coordinate about z (rotation1, axis 0 0 1, LinearFunction 1 0)"))
-            }
-        }
-        k => Err(joint_err(m, &j.name, format!("joint type {k} is not supported here; expected PinJoint or CustomJoint"))),
-    }
-}
-
-/// Tibia origin in the femur frame for the knee choice, m.
-fn knee_location(m: &OsimModel, j: &OsimJoint, choice: KneeChoice) -> Result<[f64; 2], SizingError> {
-    let mut h = [j.parent.translation_m[0], j.parent.translation_m[1]];
-    if j.kind == "CustomJoint" {
-        for (k, name) in ["translation1", "translation2"].iter().enumerate() {
-            let Some(ax) = j.transform.iter().find(|a| a.name == *name) else { continue };
-            let axis_ok = ax.axis.iter().enumerate().all(|(i, &v)| (v - if i == k { 1.0 } else { 0.0 }).abs() < 1e-12);
-            if !axis_ok {
-                return Err(joint_err(m, &j.name, format!("{name} axis must be the parent's {} axis", ["x", "y"][k])));
-            }
-            let v = match (&ax.function, choice) {
-                (AxisFunction::Spline { spline, scale }, KneeChoice::SplineMean) => scale * spline.mean(),
-                (f, KneeChoice::AtAngle(t)) => f.value(t).ok_or_else(|| unsupported(m, j, f))?,
-                (f, KneeChoice::SplineMean) => f.value(0.0).ok_or_else(|| unsupported(m, j, f))?,
-            };
-            h[k] += v;
-        }
-    }
-    let c = j.child.translation_m;
-    Ok([h[0] - c[0], h[1] - c[1]])
-}
-
-fn unsupported(m: &OsimModel, j: &OsimJoint, f: &AxisFunction) -> SizingError {
-    joint_err(m, &j.name, format!("translation function {f:?} is not supported (Constant, LinearFunction, SimmSpline, MultiplierFunction are)"))
-}
-
 fn rot(a: f64, v: [f64; 2]) -> [f64; 2] {
     let (s, c) = a.sin_cos();
     [c * v[0] - s * v[1], s * v[0] + c * v[1]]
@@ -209,8 +127,11 @@ fn merge(parts: &[(f64, [f64; 2], f64)]) -> (f64, [f64; 2], f64) {
 impl HumanModel {
     /// Builds the planar human from a parsed `.osim` model.
     pub fn from_osim(m: &OsimModel, opt: HumanOptions) -> Result<Self, SizingError> {
-        if !(opt.height_m > 0.0 && opt.height_m.is_finite()) || !opt.lumbar_rad.is_finite() {
-            return Err(SizingError::invalid("HumanOptions", "height_m must be > 0 and lumbar_rad finite"));
+        if !(opt.height_m > 0.0 && opt.height_m.is_finite() && opt.lumbar_rad.is_finite()) {
+            return Err(SizingError::invalid(
+                "HumanOptions",
+                "height_m must be > 0 and lumbar_rad finite",
+            ));
         }
         let body = |n: &str| m.body(n).ok_or_else(|| missing(m, n));
         let (pelvis, torso) = (body("pelvis")?, body("torso")?);
@@ -219,13 +140,26 @@ impl HumanModel {
         let hp = [hip_r.parent.translation_m[0], hip_r.parent.translation_m[1]];
         let hl = [hip_l.parent.translation_m[0], hip_l.parent.translation_m[1]];
         if (hp[0] - hl[0]).abs() > 1e-6 || (hp[1] - hl[1]).abs() > 1e-6 {
-            return Err(joint_err(m, &hip_l.name, format!("the planar model needs both hip centres at one (x, y) in the pelvis: right {hp:?}, left {hl:?}")));
+            return Err(joint_err(
+                m,
+                &hip_l.name,
+                format!(
+                    "the planar model needs both hip centres at one (x, y) in the pelvis: right {hp:?}, left {hl:?}"
+                ),
+            ));
         }
         let back = planar_joint(m, "torso")?;
-        let b = sub(xy(back.parent.translation_m), rot(opt.lumbar_rad, xy(back.child.translation_m)));
+        let b = sub(
+            xy(back.parent.translation_m),
+            rot(opt.lumbar_rad, xy(back.child.translation_m)),
+        );
         let torso_com = add(b, rot(opt.lumbar_rad, xy(torso.com_m)));
         let (trunk_m, trunk_c, trunk_i) = merge(&[
-            (pelvis.mass_kg, sub(xy(pelvis.com_m), hp), pelvis.inertia_kgm2[2]),
+            (
+                pelvis.mass_kg,
+                sub(xy(pelvis.com_m), hp),
+                pelvis.inertia_kgm2[2],
+            ),
             (torso.mass_kg, sub(torso_com, hp), torso.inertia_kgm2[2]),
         ]);
         let trunk_parts = TrunkParts {
@@ -244,7 +178,10 @@ impl HumanModel {
         }
         let (r, l) = (&legs[0], &legs[1]);
         if (r.0.thigh.mass_kg - l.0.thigh.mass_kg).abs() > 1e-9 || (r.1[1] - l.1[1]).abs() > 1e-9 {
-            return Err(SizingError::invalid("osim", "the planar model needs equal left and right legs"));
+            return Err(SizingError::invalid(
+                "osim",
+                "the planar model needs equal left and right legs",
+            ));
         }
         let (segs, knee, delta, names_r, contact) = r.clone();
         let names = CoordinateNames {
@@ -266,51 +203,105 @@ impl HumanModel {
         }
         let robot = Robot {
             name: format!("{} (planar, from .osim)", m.name),
-            note: format!("built by biped-sizing from {}: trunk = pelvis + torso at lumbar {:.4} rad, knee hinge {:?}", m.origin, opt.lumbar_rad, opt.knee),
+            note: format!(
+                "built by biped-sizing from {}: trunk = pelvis + torso at lumbar {:.4} rad, knee hinge {:?}",
+                m.origin, opt.lumbar_rad, opt.knee
+            ),
             height_m: opt.height_m,
             total_mass_kg: total,
             gravity_mps2: -m.gravity_mps2[1],
             hip_half_width_m: half_width,
             segments: Segments {
-                trunk: Segment { mass_kg: trunk_m, com_m: trunk_c, inertia_kgm2: trunk_i, length_m: None },
+                trunk: Segment {
+                    mass_kg: trunk_m,
+                    com_m: trunk_c,
+                    inertia_kgm2: trunk_i,
+                    length_m: None,
+                },
                 ..segs
             },
             contact,
             leg_chain: chain,
         };
         robot.validate()?;
-        Ok(Self { robot, hip_in_pelvis_m: hp, knee_in_femur_m: knee, thigh_offset_rad: delta, options: opt, names, trunk_parts })
+        Ok(Self {
+            robot,
+            hip_in_pelvis_m: hp,
+            knee_in_femur_m: knee,
+            thigh_offset_rad: delta,
+            options: opt,
+            names,
+            trunk_parts,
+        })
     }
 
     /// One leg: segments, knee hinge, δ, coordinate names, contact spheres.
     #[allow(clippy::type_complexity)]
-    fn leg(m: &OsimModel, s: &str, opt: HumanOptions) -> Result<(Segments, [f64; 2], f64, [String; 3], ContactGeometry), SizingError> {
+    fn leg(
+        m: &OsimModel,
+        s: &str,
+        opt: HumanOptions,
+    ) -> Result<(Segments, [f64; 2], f64, [String; 3], ContactGeometry), SizingError> {
         let body = |n: &str| m.body(n).ok_or_else(|| missing(m, n));
-        let (femur, tibia, talus, calcn) = (body(&format!("femur_{s}"))?, body(&format!("tibia_{s}"))?, body(&format!("talus_{s}"))?, body(&format!("calcn_{s}"))?);
+        let (femur, tibia, talus, calcn) = (
+            body(&format!("femur_{s}"))?,
+            body(&format!("tibia_{s}"))?,
+            body(&format!("talus_{s}"))?,
+            body(&format!("calcn_{s}"))?,
+        );
         let hip = planar_joint(m, &femur.name)?;
         let knee = planar_joint(m, &tibia.name)?;
         let ankle = planar_joint(m, &talus.name)?;
-        let names = [check_hinge(m, hip)?, check_hinge(m, knee)?, check_hinge(m, ankle)?];
+        let names = [
+            check_hinge(m, hip)?,
+            check_hinge(m, knee)?,
+            check_hinge(m, ankle)?,
+        ];
         let h = knee_location(m, knee, opt.knee)?;
         let delta = h[0].atan2(-h[1]);
         let thigh_len = h[0].hypot(h[1]);
         let a = sub(xy(ankle.parent.translation_m), [0.0, 0.0]);
         if a[0].abs() > 1e-3 {
-            return Err(joint_err(m, &ankle.name, format!("the ankle must lie on the tibia's y axis (x = {} m)", a[0])));
+            return Err(joint_err(
+                m,
+                &ankle.name,
+                format!("the ankle must lie on the tibia's y axis (x = {} m)", a[0]),
+            ));
         }
         // Foot parts about the ankle, in the talus frame.
         let talus_o = neg(xy(ankle.child.translation_m));
         let sub_j = planar_joint(m, &calcn.name)?;
-        let calcn_o = add(talus_o, sub(xy(sub_j.parent.translation_m), xy(sub_j.child.translation_m)));
+        let calcn_o = add(
+            talus_o,
+            sub(
+                xy(sub_j.parent.translation_m),
+                xy(sub_j.child.translation_m),
+            ),
+        );
         let mut parts = vec![
-            (talus.mass_kg, add(talus_o, xy(talus.com_m)), talus.inertia_kgm2[2]),
-            (calcn.mass_kg, add(calcn_o, xy(calcn.com_m)), calcn.inertia_kgm2[2]),
+            (
+                talus.mass_kg,
+                add(talus_o, xy(talus.com_m)),
+                talus.inertia_kgm2[2],
+            ),
+            (
+                calcn.mass_kg,
+                add(calcn_o, xy(calcn.com_m)),
+                calcn.inertia_kgm2[2],
+            ),
         ];
         let mut toe_o = add(calcn_o, [calcn.com_m[0] * 2.0, 0.0]);
         if let Some(toes) = m.body(&format!("toes_{s}")) {
             let mtp = planar_joint(m, &toes.name)?;
-            toe_o = add(calcn_o, sub(xy(mtp.parent.translation_m), xy(mtp.child.translation_m)));
-            parts.push((toes.mass_kg, add(toe_o, xy(toes.com_m)), toes.inertia_kgm2[2]));
+            toe_o = add(
+                calcn_o,
+                sub(xy(mtp.parent.translation_m), xy(mtp.child.translation_m)),
+            );
+            parts.push((
+                toes.mass_kg,
+                add(toe_o, xy(toes.com_m)),
+                toes.inertia_kgm2[2],
+            ));
         }
         let (fm, fc, fi) = merge(&parts);
         let fc_rot = rot(-delta, xy(femur.com_m));
@@ -318,15 +309,39 @@ impl HumanModel {
         let sole = 0.5 * (calcn_o[1] + toe_o[1]);
         Ok((
             Segments {
-                trunk: Segment { mass_kg: 1.0, com_m: [0.0; 2], inertia_kgm2: 1.0, length_m: None },
-                thigh: Segment { mass_kg: femur.mass_kg, com_m: fc_rot, inertia_kgm2: femur.inertia_kgm2[2], length_m: Some(thigh_len) },
-                shank: Segment { mass_kg: tibia.mass_kg, com_m: xy(tibia.com_m), inertia_kgm2: tibia.inertia_kgm2[2], length_m: Some(-a[1]) },
-                foot: Segment { mass_kg: fm, com_m: fc, inertia_kgm2: fi, length_m: None },
+                trunk: Segment {
+                    mass_kg: 1.0,
+                    com_m: [0.0; 2],
+                    inertia_kgm2: 1.0,
+                    length_m: None,
+                },
+                thigh: Segment {
+                    mass_kg: femur.mass_kg,
+                    com_m: fc_rot,
+                    inertia_kgm2: femur.inertia_kgm2[2],
+                    length_m: Some(thigh_len),
+                },
+                shank: Segment {
+                    mass_kg: tibia.mass_kg,
+                    com_m: xy(tibia.com_m),
+                    inertia_kgm2: tibia.inertia_kgm2[2],
+                    length_m: Some(-a[1]),
+                },
+                foot: Segment {
+                    mass_kg: fm,
+                    com_m: fc,
+                    inertia_kgm2: fi,
+                    length_m: None,
+                },
             },
             h,
             delta,
             names,
-            ContactGeometry { radius_m: radius, heel_m: [calcn_o[0], sole], toe_m: [toe_o[0], sole] },
+            ContactGeometry {
+                radius_m: radius,
+                heel_m: [calcn_o[0], sole],
+                toe_m: [toe_o[0], sole],
+            },
         ))
     }
 
@@ -341,7 +356,17 @@ impl HumanModel {
     pub fn q_from_opensim(&self, pelvis: [f64; 3], right: [f64; 3], left: [f64; 3]) -> [f64; 9] {
         let hc = self.hip_centre(pelvis[0], pelvis[1], pelvis[2]);
         let d = self.thigh_offset_rad;
-        [hc[0], hc[1], pelvis[0], right[0] + d, right[1] - d, right[2], left[0] + d, left[1] - d, left[2]]
+        [
+            hc[0],
+            hc[1],
+            pelvis[0],
+            right[0] + d,
+            right[1] - d,
+            right[2],
+            left[0] + d,
+            left[1] - d,
+            left[2],
+        ]
     }
 
     /// OpenSim's pelvis generalised forces (tilt moment about the pelvis origin, tx, ty forces)
@@ -349,14 +374,6 @@ impl HumanModel {
     pub fn pelvis_forces(&self, tilt: f64, q_ub: f64, fx: f64, fy: f64) -> [f64; 3] {
         let h = rot(tilt, self.hip_in_pelvis_m);
         [q_ub + h[0] * fy - h[1] * fx, fx, fy]
-    }
-}
-
-fn pelvis_names(m: &OsimModel) -> Result<[String; 3], SizingError> {
-    let j = m.joint_to("pelvis").ok_or_else(|| joint_err(m, "(to pelvis)", "no joint moves the pelvis"))?;
-    match j.coordinates.as_slice() {
-        [a, b, c, ..] => Ok([a.clone(), b.clone(), c.clone()]),
-        _ => Err(joint_err(m, &j.name, "the pelvis joint needs 3 coordinates (tilt, tx, ty)")),
     }
 }
 
@@ -371,35 +388,4 @@ fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 }
 fn neg(a: [f64; 2]) -> [f64; 2] {
     [-a[0], -a[1]]
-}
-
-/// The same body at another size: lengths × `height_m / robot.height_m`, masses ×
-/// `mass_kg / robot.total_mass_kg`, inertias × mass ratio × length ratio² (geometric
-/// similarity; how `fixtures/robot.json` was derived from subject01).
-pub fn scale_body(robot: &Robot, height_m: f64, mass_kg: f64) -> Result<Robot, SizingError> {
-    if !(height_m > 0.0 && mass_kg > 0.0 && height_m.is_finite() && mass_kg.is_finite()) {
-        return Err(SizingError::invalid("scale_body", format!("height {height_m} m and mass {mass_kg} kg must be finite and > 0")));
-    }
-    let l = height_m / robot.height_m;
-    let k = mass_kg / robot.total_mass_kg;
-    let seg = |s: &Segment| Segment {
-        mass_kg: s.mass_kg * k,
-        com_m: [s.com_m[0] * l, s.com_m[1] * l],
-        inertia_kgm2: s.inertia_kgm2 * k * l * l,
-        length_m: s.length_m.map(|v| v * l),
-    };
-    let mut out = robot.clone();
-    let s = &robot.segments;
-    out.segments = Segments { trunk: seg(&s.trunk), thigh: seg(&s.thigh), shank: seg(&s.shank), foot: seg(&s.foot) };
-    out.height_m = height_m;
-    out.total_mass_kg = mass_kg;
-    out.hip_half_width_m *= l;
-    let c = &robot.contact;
-    out.contact = ContactGeometry { radius_m: c.radius_m * l, heel_m: [c.heel_m[0] * l, c.heel_m[1] * l], toe_m: [c.toe_m[0] * l, c.toe_m[1] * l] };
-    for j in &mut out.leg_chain.joints {
-        j.a *= l;
-        j.d *= l;
-    }
-    out.validate()?;
-    Ok(out)
 }

@@ -91,12 +91,19 @@ pub fn inverse_dynamics_series(
 ) -> Result<(), SizingError> {
     let n = motion.time.len();
     if motion.q.len() != n || motion.qd.len() != n || motion.qdd.len() != n {
-        return Err(SizingError::invalid("motion", format!("q, q̇, q̈ must have {n} samples like the time grid")));
+        return Err(SizingError::invalid(
+            "motion",
+            format!("q, q̇, q̈ must have {n} samples like the time grid"),
+        ));
     }
     if loads.right.len() != n || loads.left.len() != n {
         return Err(SizingError::invalid(
             "loads",
-            format!("need {n} samples per foot (the motion's grid), got right {} and left {}", loads.right.len(), loads.left.len()),
+            format!(
+                "need {n} samples per foot (the motion's grid), got right {} and left {}",
+                loads.right.len(),
+                loads.left.len()
+            ),
         ));
     }
     out.clear();

@@ -9,31 +9,41 @@
 //!   [`spline`]: OpenSim's `SimmSpline`;
 //! - [`human`]: the planar human body (pelvis + torso = trunk, femur, tibia, foot) and the map
 //!   from OpenSim coordinates to our q;
+//! - [`inverse`]: τ = Dq̈ + Cq̇ + G − J_GRFᵀF_ext with foot loads; [`prepare`]: filtering,
+//!   differentiation and loads on the motion grid; [`pipeline`]: files → OpenSim-named
+//!   generalised forces; [`lumbar`]: the residuals with the measured lumbar motion;
+//! - [`robot`]: human walk → robot record; [`stats`]: per-joint numbers; [`summary`]: one run;
+//!   [`scale`]: geometric scaling of a body;
 //! - [`motor`]: the catalogue and the choice rule; [`structure`]: bracket stress scaling.
 
 pub mod error;
 pub mod human;
 pub mod inverse;
+mod joints;
 pub mod lumbar;
 pub mod motor;
 pub mod osim;
 pub mod pipeline;
 pub mod prepare;
 pub mod robot;
+pub mod scale;
 pub mod spline;
 pub mod stats;
 pub mod structure;
 pub mod summary;
 
 pub use error::SizingError;
-pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, scale_body};
-pub use inverse::{FootLoad2, Loads, Motion, add_foot_load, inverse_dynamics_series, inverse_dynamics_with_loads};
+pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, TrunkParts};
+pub use inverse::{
+    FootLoad2, Loads, Motion, add_foot_load, inverse_dynamics_series, inverse_dynamics_with_loads,
+};
+pub use motor::{Catalogue, Choice, DEFAULT_SAFETY_FACTOR, Demand, Motor, choose_motor};
+pub use osim::{AxisFunction, OsimBody, OsimFrame, OsimJoint, OsimModel, TransformAxis};
 pub use pipeline::{HumanId, HumanInputs, foot_mapping, human_inverse_dynamics, run_human};
 pub use prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
-pub use osim::{AxisFunction, OsimBody, OsimFrame, OsimJoint, OsimModel, TransformAxis};
-pub use spline::SimmSpline;
 pub use robot::{RobotRecord, embedded_record, scale_human_record};
+pub use scale::scale_body;
+pub use spline::SimmSpline;
 pub use stats::{JOINT_NAMES, JointStats, joint_stats, residual_peaks};
-pub use motor::{Catalogue, Choice, DEFAULT_SAFETY_FACTOR, Demand, Motor, choose_motor};
-pub use summary::{Fea, Sizing, SizingOptions, size_robot};
 pub use structure::{BracketMargin, PROOF_STRENGTH_316_MPA, bracket_margin};
+pub use summary::{Fea, Sizing, SizingOptions, size_robot};

@@ -51,10 +51,24 @@ pub fn lumbar_correction(
     let add = |x: [f64; 2], y: [f64; 2]| [x[0] + y[0], x[1] + y[1]];
     // Rigid trunk as the model has it.
     let r_t = rot(phi, seg.com_m);
-    let rigid = wrench(seg.mass_kg, seg.inertia_kgm2, r_t, add(hdd, rel_acc(r_t, w, a)), a, g);
+    let rigid = wrench(
+        seg.mass_kg,
+        seg.inertia_kgm2,
+        r_t,
+        add(hdd, rel_acc(r_t, w, a)),
+        a,
+        g,
+    );
     // Pelvis.
     let r_p = rot(phi, p.pelvis_com_m);
-    let pel = wrench(p.pelvis_mass_kg, p.pelvis_inertia_kgm2, r_p, add(hdd, rel_acc(r_p, w, a)), a, g);
+    let pel = wrench(
+        p.pelvis_mass_kg,
+        p.pelvis_inertia_kgm2,
+        r_p,
+        add(hdd, rel_acc(r_p, w, a)),
+        a,
+        g,
+    );
     // Torso at the measured lumbar angle.
     let (lam, lw, la) = (lumbar[0], lumbar[1], lumbar[2]);
     let r_b = rot(phi, p.back_m);
@@ -62,7 +76,14 @@ pub fn lumbar_correction(
     let acc_b = add(hdd, rel_acc(r_b, w, a));
     let acc_t = add(acc_b, rel_acc(r_c, w + lw, a + la));
     let r_tor = add(r_b, r_c);
-    let tor = wrench(p.torso_mass_kg, p.torso_inertia_kgm2, r_tor, acc_t, a + la, g);
+    let tor = wrench(
+        p.torso_mass_kg,
+        p.torso_inertia_kgm2,
+        r_tor,
+        acc_t,
+        a + la,
+        g,
+    );
     for k in 0..3 {
         forces[k] += pel[k] + tor[k] - rigid[k];
     }
@@ -72,6 +93,7 @@ pub fn lumbar_correction(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
@@ -80,12 +102,22 @@ mod tests {
     fn no_correction_at_the_merge_angle_when_lumbar_is_still() {
         // With λ ≡ λ₀ (the merge angle) pelvis + torso move as the rigid trunk: Δ = 0
         // (parallel-axis theorem, closed form).
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/subject01/planar/subject01.osim");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/subject01/planar/subject01.osim"
+        );
         let Ok(m) = crate::OsimModel::from_file(std::path::Path::new(path)) else {
             eprintln!("skipping: {path} not found");
             return;
         };
-        let h = HumanModel::from_osim(&m, crate::HumanOptions { lumbar_rad: -0.3, ..Default::default() }).unwrap();
+        let h = HumanModel::from_osim(
+            &m,
+            crate::HumanOptions {
+                lumbar_rad: -0.3,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let q = [0.5, 0.9, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let qd = [0.3, -0.1, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let qdd = [2.0, -1.0, 7.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];

@@ -64,16 +64,29 @@ impl Catalogue {
     pub fn from_json_str(text: &str, origin: &str) -> Result<Self, SizingError> {
         let c: Catalogue = serde_json::from_str(text).map_err(|e| SizingError::json(origin, &e))?;
         if c.motors.is_empty() {
-            return Err(SizingError::invalid(format!("{origin}: motors"), "the catalogue lists no motor"));
+            return Err(SizingError::invalid(
+                format!("{origin}: motors"),
+                "the catalogue lists no motor",
+            ));
         }
         for (i, m) in c.motors.iter().enumerate() {
-            for (k, v) in [("peak_nm", m.peak_nm), ("rated_nm", m.rated_nm), ("no_load_speed_rad_s", m.no_load_speed_rad_s)] {
+            for (k, v) in [
+                ("peak_nm", m.peak_nm),
+                ("rated_nm", m.rated_nm),
+                ("no_load_speed_rad_s", m.no_load_speed_rad_s),
+            ] {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(SizingError::invalid(format!("{origin}: motors[{i}].{k}"), format!("must be finite and > 0, got {v}")));
+                    return Err(SizingError::invalid(
+                        format!("{origin}: motors[{i}].{k}"),
+                        format!("must be finite and > 0, got {v}"),
+                    ));
                 }
             }
             if m.rated_nm > m.peak_nm {
-                return Err(SizingError::invalid(format!("{origin}: motors[{i}].rated_nm"), format!("rated {} N·m exceeds peak {} N·m", m.rated_nm, m.peak_nm)));
+                return Err(SizingError::invalid(
+                    format!("{origin}: motors[{i}].rated_nm"),
+                    format!("rated {} N·m exceeds peak {} N·m", m.rated_nm, m.peak_nm),
+                ));
             }
         }
         Ok(c)
@@ -114,7 +127,10 @@ pub struct Choice {
 /// The smallest motor covering `demand` with safety factor `sf` (rule in the module header).
 pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice, SizingError> {
     if !(sf.is_finite() && sf >= 1.0) {
-        return Err(SizingError::invalid("safety_factor", format!("must be ≥ 1, got {sf}")));
+        return Err(SizingError::invalid(
+            "safety_factor",
+            format!("must be ≥ 1, got {sf}"),
+        ));
     }
     let required = sf * demand.peak_nm;
     let mut sorted: Vec<&Motor> = cat.motors.iter().collect();
@@ -126,7 +142,13 @@ pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice,
         let margin = demand
             .points
             .iter()
-            .map(|&(t, w)| if t > 0.0 { m.available_torque_nm(w) / t } else { f64::INFINITY })
+            .map(|&(t, w)| {
+                if t > 0.0 {
+                    m.available_torque_nm(w) / t
+                } else {
+                    f64::INFINITY
+                }
+            })
             .fold(f64::INFINITY, f64::min);
         if margin >= 1.0 {
             return Ok(Choice {
@@ -149,11 +171,17 @@ pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice,
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
     fn demand(peak: f64, w: f64) -> Demand {
-        Demand { joint: "knee".into(), peak_nm: peak, rms_nm: peak / 3.0, points: vec![(peak, 0.0), (peak / 2.0, w)] }
+        Demand {
+            joint: "knee".into(),
+            peak_nm: peak,
+            rms_nm: peak / 3.0,
+            points: vec![(peak, 0.0), (peak / 2.0, w)],
+        }
     }
 
     #[test]
@@ -179,7 +207,8 @@ mod tests {
     fn bad_catalogue_and_factor_are_errors() {
         let e = Catalogue::from_json_str(r#"{"motors":[{"name":"x","peak_nm":-1,"rated_nm":1,"no_load_speed_rad_s":1,"source":"s"}]}"#, "t").unwrap_err();
         assert!(e.to_string().contains("motors[0].peak_nm"), "{e}");
-        let e = Catalogue::from_json_str(r#"{"motors":[{"name":"x","peek_nm":1}]}"#, "t").unwrap_err();
+        let e =
+            Catalogue::from_json_str(r#"{"motors":[{"name":"x","peek_nm":1}]}"#, "t").unwrap_err();
         assert!(e.to_string().contains("line 1"), "{e}");
         let cat = Catalogue::default_catalogue().unwrap();
         assert!(choose_motor(&cat, &demand(70.0, 0.0), 0.5).is_err());

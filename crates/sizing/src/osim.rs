@@ -149,7 +149,12 @@ impl OsimModel {
             .root_element()
             .children()
             .find(|n| n.has_tag_name("Model"))
-            .ok_or_else(|| cx.err(doc.root_element(), "no <Model> element: not an OpenSim model"))?;
+            .ok_or_else(|| {
+                cx.err(
+                    doc.root_element(),
+                    "no <Model> element: not an OpenSim model",
+                )
+            })?;
         let body_set = child(model, "BodySet")
             .ok_or_else(|| cx.err(model, "no <BodySet>: the model has no bodies"))?;
         let joint_set = child(model, "JointSet").ok_or_else(|| {
@@ -245,9 +250,9 @@ impl Ctx<'_, '_> {
 
     fn fixed<const N: usize>(&self, n: Node) -> Result<[f64; N], SizingError> {
         let v = self.numbers(n)?;
-        v.clone().try_into().map_err(|_| {
-            self.err(n, format!("expected {N} numbers, found {}", v.len()))
-        })
+        v.clone()
+            .try_into()
+            .map_err(|_| self.err(n, format!("expected {N} numbers, found {}", v.len())))
     }
 
     fn vec3(&self, n: Node) -> Result<[f64; 3], SizingError> {
@@ -286,10 +291,10 @@ impl Ctx<'_, '_> {
         let frame = |socket: &str| -> Result<OsimFrame, SizingError> {
             let s = self.required(j, socket)?;
             let path = s.text().unwrap_or("").trim();
-            if let Some(f) = frames
-                .iter()
-                .find(|f| f.attribute("name") == Some(path) || path.ends_with(&format!("/{}", f.attribute("name").unwrap_or("\0"))))
-            {
+            if let Some(f) = frames.iter().find(|f| {
+                f.attribute("name") == Some(path)
+                    || path.ends_with(&format!("/{}", f.attribute("name").unwrap_or("\0")))
+            }) {
                 let parent = self.required(*f, "socket_parent")?;
                 Ok(OsimFrame {
                     body: last_component(parent.text().unwrap_or("")),

@@ -11,12 +11,14 @@
 use std::path::Path;
 
 use biped_dyn::{Data, Model, NQ};
-use biped_gait::{DEFAULT_CUTOFF_HZ, derivatives, Grf, LoadMapping, ReadOptions, Table, read_storage};
+use biped_gait::{
+    DEFAULT_CUTOFF_HZ, Grf, LoadMapping, ReadOptions, Table, derivatives, read_storage,
+};
 
 use crate::error::SizingError;
 use crate::human::{HumanModel, HumanOptions};
-use crate::lumbar::lumbar_correction;
 use crate::inverse::{Loads, Motion, inverse_dynamics_series};
+use crate::lumbar::lumbar_correction;
 use crate::osim::OsimModel;
 use crate::prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
 
@@ -41,7 +43,14 @@ pub struct HumanInputs<'a> {
 impl<'a> HumanInputs<'a> {
     /// Inputs with the 6 Hz cut-off and default body options.
     pub fn new(osim: &'a Path, ik: &'a Path, grf: &'a Path, loads: Option<&'a Path>) -> Self {
-        Self { osim, ik, grf, loads, cutoff_hz: DEFAULT_CUTOFF_HZ, options: HumanOptions::default() }
+        Self {
+            osim,
+            ik,
+            grf,
+            loads,
+            cutoff_hz: DEFAULT_CUTOFF_HZ,
+            options: HumanOptions::default(),
+        }
     }
 }
 
@@ -67,29 +76,58 @@ pub struct HumanId {
 
 /// Reads the ExternalLoads map and checks that it names feet.
 pub fn foot_mapping(loads: &Path) -> Result<LoadMapping, SizingError> {
-    let text = std::fs::read_to_string(loads).map_err(|source| SizingError::Io { path: loads.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(loads).map_err(|source| SizingError::Io {
+        path: loads.to_path_buf(),
+        source,
+    })?;
     check_feet(&text, &loads.display().to_string())?;
-    Ok(LoadMapping::from_xml_str(&text, &loads.display().to_string())?)
+    Ok(LoadMapping::from_xml_str(
+        &text,
+        &loads.display().to_string(),
+    )?)
 }
 
 /// Errors unless every enabled ExternalForce acts on a foot body and at least one does.
 fn check_feet(xml: &str, origin: &str) -> Result<(), SizingError> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| SizingError::Xml { origin: origin.into(), line: e.pos().row, column: e.pos().col, message: e.to_string() })?;
+    let doc = roxmltree::Document::parse(xml).map_err(|e| SizingError::Xml {
+        origin: origin.into(),
+        line: e.pos().row,
+        column: e.pos().col,
+        message: e.to_string(),
+    })?;
     let mut feet = 0;
-    for f in doc.descendants().filter(|n| n.has_tag_name("ExternalForce")) {
-        let text = |tag: &str| f.children().find(|c| c.has_tag_name(tag)).and_then(|c| c.text()).unwrap_or("").trim().to_string();
+    for f in doc
+        .descendants()
+        .filter(|n| n.has_tag_name("ExternalForce"))
+    {
+        let text = |tag: &str| {
+            f.children()
+                .find(|c| c.has_tag_name(tag))
+                .and_then(|c| c.text())
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        };
         if text("isDisabled") == "true" {
             continue;
         }
         let body = text("applied_to_body");
-        let is_foot = ["calcn", "talus", "toes"].iter().any(|p| body.starts_with(p)) && (body.ends_with("_r") || body.ends_with("_l"));
+        let is_foot = ["calcn", "talus", "toes"]
+            .iter()
+            .any(|p| body.starts_with(p))
+            && (body.ends_with("_r") || body.ends_with("_l"));
         if !is_foot {
-            return Err(SizingError::NotAFoot { force: f.attribute("name").unwrap_or("?").into(), body });
+            return Err(SizingError::NotAFoot {
+                force: f.attribute("name").unwrap_or("?").into(),
+                body,
+            });
         }
         feet += 1;
     }
     if feet == 0 {
-        return Err(SizingError::NoFootForces { what: origin.into() });
+        return Err(SizingError::NoFootForces {
+            what: origin.into(),
+        });
     }
     Ok(())
 }
@@ -104,7 +142,11 @@ pub fn human_inverse_dynamics(inp: &HumanInputs, threshold_n: f64) -> Result<Hum
         Some(x) => foot_mapping(x)?,
         None => {
             let beside = inp.grf.with_extension("xml");
-            if beside.is_file() { foot_mapping(&beside)? } else { LoadMapping::guess(&force_table)? }
+            if beside.is_file() {
+                foot_mapping(&beside)?
+            } else {
+                LoadMapping::guess(&force_table)?
+            }
         }
     };
     let grf = Grf::from_table(&force_table, &map, threshold_n)?;
@@ -112,9 +154,17 @@ pub fn human_inverse_dynamics(inp: &HumanInputs, threshold_n: f64) -> Result<Hum
 }
 
 /// As [`human_inverse_dynamics`] from parsed inputs.
-pub fn run_human(human: HumanModel, ik: &Table, grf: Grf, cutoff_hz: f64) -> Result<HumanId, SizingError> {
+pub fn run_human(
+    human: HumanModel,
+    ik: &Table,
+    grf: Grf,
+    cutoff_hz: f64,
+) -> Result<HumanId, SizingError> {
     let (mut motion, mut coordinates) = motion_from_ik(&human, ik, cutoff_hz)?;
-    let (a, b) = (grf.time.first().copied().unwrap_or(f64::NAN), grf.time.last().copied().unwrap_or(f64::NAN));
+    let (a, b) = (
+        grf.time.first().copied().unwrap_or(f64::NAN),
+        grf.time.last().copied().unwrap_or(f64::NAN),
+    );
     let range = restrict_to(&mut motion, a, b)?;
     for s in &mut coordinates.series {
         s.q = s.q[range.clone()].to_vec();
@@ -132,13 +182,28 @@ pub fn run_human(human: HumanModel, ik: &Table, grf: Grf, cutoff_hz: f64) -> Res
         let mut out = Vec::with_capacity(motion.time.len());
         for (k, i) in range.clone().enumerate() {
             let m = &motion;
-            out.push(lumbar_correction(&human, &m.q[k], &m.qd[k], &m.qdd[k], [l.q[i], l.qd[i], l.qdd[i]], &mut generalised[k]));
+            out.push(lumbar_correction(
+                &human,
+                &m.q[k],
+                &m.qd[k],
+                &m.qdd[k],
+                [l.q[i], l.qd[i], l.qdd[i]],
+                &mut generalised[k],
+            ));
         }
         Some(out)
     } else {
         None
     };
-    Ok(HumanId { human, motion, coordinates, loads, generalised, grf, lumbar_moment })
+    Ok(HumanId {
+        human,
+        motion,
+        coordinates,
+        loads,
+        generalised,
+        grf,
+        lumbar_moment,
+    })
 }
 
 impl HumanId {
@@ -148,7 +213,9 @@ impl HumanId {
         let mut t = Table::new("inverse_dynamics.sto", self.motion.time.clone())?;
         let names = &self.coordinates.names;
         let n = self.motion.time.len();
-        let mut cols = vec![Vec::with_capacity(n); NQ];
+        let mut cols = (0..NQ)
+            .map(|_| Vec::with_capacity(n))
+            .collect::<Vec<Vec<f64>>>();
         for (i, g) in self.generalised.iter().enumerate() {
             let tilt = self.coordinates.series[0].q[i];
             let p = self.human.pelvis_forces(tilt, g[2], g[0], g[1]);
@@ -161,10 +228,18 @@ impl HumanId {
         }
         for (k, c) in cols.into_iter().enumerate() {
             let suffix = if k == 1 || k == 2 { "force" } else { "moment" };
-            t.push_kind(&format!("{}_{suffix}", names[k]), biped_gait::ColumnKind::Other, c)?;
+            t.push_kind(
+                &format!("{}_{suffix}", names[k]),
+                biped_gait::ColumnKind::Other,
+                c,
+            )?;
         }
         if let Some(l) = &self.lumbar_moment {
-            t.push_kind(&format!("{}_moment", self.human.trunk_parts.lumbar_name), biped_gait::ColumnKind::Other, l.clone())?;
+            t.push_kind(
+                &format!("{}_moment", self.human.trunk_parts.lumbar_name),
+                biped_gait::ColumnKind::Other,
+                l.clone(),
+            )?;
         }
         Ok(t)
     }

@@ -31,27 +31,51 @@ pub struct OpensimCoordinates {
 fn column<'a>(t: &'a Table, name: &str, what: &str) -> Result<&'a [f64], SizingError> {
     if !t.has(name) {
         let names = t.names();
-        let mut present = names.iter().take(12).copied().collect::<Vec<_>>().join(", ");
+        let mut present = names
+            .iter()
+            .take(12)
+            .copied()
+            .collect::<Vec<_>>()
+            .join(", ");
         if names.len() > 12 {
             present.push_str(", …");
         }
-        return Err(SizingError::MissingColumn { what: what.into(), column: name.into(), present });
+        return Err(SizingError::MissingColumn {
+            what: what.into(),
+            column: name.into(),
+            present,
+        });
     }
     Ok(t.column(name)?)
 }
 
 /// Filters and differentiates the IK coordinates (`cutoff_hz`, OpenSim: 6 Hz) and maps them
 /// to our q. The table must hold radians/metres (gait's reader converts `inDegrees=yes`).
-pub fn motion_from_ik(human: &HumanModel, ik: &Table, cutoff_hz: f64) -> Result<(Motion, OpensimCoordinates), SizingError> {
+pub fn motion_from_ik(
+    human: &HumanModel,
+    ik: &Table,
+    cutoff_hz: f64,
+) -> Result<(Motion, OpensimCoordinates), SizingError> {
     let n = &human.names;
-    let names: Vec<String> = n.pelvis.iter().chain(n.right.iter()).chain(n.left.iter()).cloned().collect();
+    let names: Vec<String> = n
+        .pelvis
+        .iter()
+        .chain(n.right.iter())
+        .chain(n.left.iter())
+        .cloned()
+        .collect();
     let dt = ik.mean_dt()?;
     let mut series = Vec::with_capacity(NQ);
     for name in &names {
         series.push(derivatives(column(ik, name, &ik.origin)?, dt, cutoff_hz)?);
     }
     let len = ik.time.len();
-    let mut m = Motion { time: ik.time.clone(), q: Vec::with_capacity(len), qd: Vec::with_capacity(len), qdd: Vec::with_capacity(len) };
+    let mut m = Motion {
+        time: ik.time.clone(),
+        q: Vec::with_capacity(len),
+        qd: Vec::with_capacity(len),
+        qdd: Vec::with_capacity(len),
+    };
     let hp = human.hip_in_pelvis_m;
     let d = human.thigh_offset_rad;
     for i in 0..len {
@@ -93,12 +117,24 @@ pub fn motion_from_ik(human: &HumanModel, ik: &Table, cutoff_hz: f64) -> Result<
 
 /// Keeps only the motion samples inside the force record's time span (± 1 µs); errors if
 /// none is.
-pub fn restrict_to(motion: &mut Motion, start_s: f64, end_s: f64) -> Result<std::ops::Range<usize>, SizingError> {
-    let (ms, me) = (motion.time.first().copied().unwrap_or(f64::NAN), motion.time.last().copied().unwrap_or(f64::NAN));
+pub fn restrict_to(
+    motion: &mut Motion,
+    start_s: f64,
+    end_s: f64,
+) -> Result<std::ops::Range<usize>, SizingError> {
+    let (ms, me) = (
+        motion.time.first().copied().unwrap_or(f64::NAN),
+        motion.time.last().copied().unwrap_or(f64::NAN),
+    );
     let lo = motion.time.partition_point(|&t| t < start_s - 1e-6);
     let hi = motion.time.partition_point(|&t| t <= end_s + 1e-6);
     if hi <= lo {
-        return Err(SizingError::NoOverlap { force_start: start_s, force_end: end_s, motion_start: ms, motion_end: me });
+        return Err(SizingError::NoOverlap {
+            force_start: start_s,
+            force_end: end_s,
+            motion_start: ms,
+            motion_end: me,
+        });
     }
     motion.time = motion.time[lo..hi].to_vec();
     motion.q = motion.q[lo..hi].to_vec();
@@ -118,27 +154,40 @@ pub fn loads_on_grid(grf: &Grf, times: &[f64]) -> Result<Loads, SizingError> {
         return Err(SizingError::invalid("motion", "has no samples"));
     };
     if ms < a - 1e-6 || me > b + 1e-6 {
-        return Err(SizingError::NoOverlap { force_start: a, force_end: b, motion_start: ms, motion_end: me });
+        return Err(SizingError::NoOverlap {
+            force_start: a,
+            force_end: b,
+            motion_start: ms,
+            motion_end: me,
+        });
     }
     let foot = |f: &biped_gait::FootLoad| -> Vec<Option<FootLoad2>> {
-        let col = |k: usize, g: &dyn Fn(usize) -> f64| -> Vec<f64> { let _ = k; (0..grf.time.len()).map(g).collect() };
-        let fx = col(0, &|i| f.force_n[i][0]);
-        let fy = col(1, &|i| f.force_n[i][1]);
-        let px = col(2, &|i| f.cop_m[i].map_or(f64::NAN, |p| p[0]));
-        let py = col(3, &|i| f.cop_m[i].map_or(f64::NAN, |p| p[1]));
-        let mz = col(4, &|i| f.torque_nm[i][2]);
+        let col = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..grf.time.len()).map(g).collect() };
+        let fx = col(&|i| f.force_n[i][0]);
+        let fy = col(&|i| f.force_n[i][1]);
+        let px = col(&|i| f.cop_m[i].map_or(f64::NAN, |p| p[0]));
+        let py = col(&|i| f.cop_m[i].map_or(f64::NAN, |p| p[1]));
+        let mz = col(&|i| f.torque_nm[i][2]);
         times
             .iter()
             .map(|&t| {
                 let fyv = interpolate_linear(&grf.time, &fy, t);
-                let (cx, cy) = (interpolate_linear(&grf.time, &px, t), interpolate_linear(&grf.time, &py, t));
-                (fyv >= grf.threshold_n && fyv > 0.0 && cx.is_finite() && cy.is_finite()).then(|| FootLoad2 {
-                    force_n: [interpolate_linear(&grf.time, &fx, t), fyv],
-                    cop_m: [cx, cy],
-                    free_moment_nm: interpolate_linear(&grf.time, &mz, t),
-                })
+                let (cx, cy) = (
+                    interpolate_linear(&grf.time, &px, t),
+                    interpolate_linear(&grf.time, &py, t),
+                );
+                (fyv >= grf.threshold_n && fyv > 0.0 && cx.is_finite() && cy.is_finite()).then(
+                    || FootLoad2 {
+                        force_n: [interpolate_linear(&grf.time, &fx, t), fyv],
+                        cop_m: [cx, cy],
+                        free_moment_nm: interpolate_linear(&grf.time, &mz, t),
+                    },
+                )
             })
             .collect()
     };
-    Ok(Loads { right: foot(&grf.right), left: foot(&grf.left) })
+    Ok(Loads {
+        right: foot(&grf.right),
+        left: foot(&grf.left),
+    })
 }

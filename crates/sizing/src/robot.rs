@@ -14,7 +14,10 @@
 //! the same 6 Hz filter and differences as recorded data).
 
 use biped_dyn::{Body, Data, Model, NQ, kinematics, point_position};
-use biped_gait::{DEFAULT_CUTOFF_HZ, derivatives, ReferenceTrajectory, Scaling, StanceGrf, Stride, TimeScaling, interpolate_linear};
+use biped_gait::{
+    DEFAULT_CUTOFF_HZ, ReferenceTrajectory, Scaling, StanceGrf, Stride, TimeScaling, derivatives,
+    interpolate_linear,
+};
 use biped_model::Robot;
 
 use crate::error::SizingError;
@@ -38,7 +41,12 @@ pub struct RobotRecord {
 
 /// Scales a recorded human walk to `robot` (module header). `strides` are the human strides
 /// (time is unchanged by the scaling).
-pub fn scale_human_record(hid: &HumanId, robot: &Robot, strides_right: Vec<Stride>, strides_left: Vec<Stride>) -> Result<RobotRecord, SizingError> {
+pub fn scale_human_record(
+    hid: &HumanId,
+    robot: &Robot,
+    strides_right: Vec<Stride>,
+    strides_left: Vec<Stride>,
+) -> Result<RobotRecord, SizingError> {
     let lambda = hid.human.robot.height_m / robot.height_m;
     let mu = robot.total_mass_kg / hid.human.robot.total_mass_kg;
     let hm = Model::new(&hid.human.robot)?;
@@ -46,7 +54,10 @@ pub fn scale_human_record(hid: &HumanId, robot: &Robot, strides_right: Vec<Strid
     let (mut hd, mut rd) = (Data::new(&hm), Data::new(&rm));
     let d = hid.human.thigh_offset_rad;
     let m = &hid.motion;
-    let mut out = Motion { time: m.time.clone(), ..Default::default() };
+    let mut out = Motion {
+        time: m.time.clone(),
+        ..Default::default()
+    };
     let mut loads = Loads::default();
     for i in 0..m.time.len() {
         let (mut q, mut qd, mut qdd) = (m.q[i], m.qd[i], m.qdd[i]);
@@ -62,13 +73,19 @@ pub fn scale_human_record(hid: &HumanId, robot: &Robot, strides_right: Vec<Strid
         q[7] += d;
         kinematics(&hm, &mut hd, &m.q[i], &m.qd[i]);
         kinematics(&rm, &mut rd, &q, &qd);
-        for (foot, src, dst) in [(Body::RightFoot, &hid.loads.right, &mut loads.right), (Body::LeftFoot, &hid.loads.left, &mut loads.left)] {
+        for (foot, src, dst) in [
+            (Body::RightFoot, &hid.loads.right, &mut loads.right),
+            (Body::LeftFoot, &hid.loads.left, &mut loads.left),
+        ] {
             dst.push(src[i].map(|l| {
                 let ah = point_position(&hm, &hd, foot, [0.0, 0.0]);
                 let ar = point_position(&rm, &rd, foot, [0.0, 0.0]);
                 FootLoad2 {
                     force_n: [l.force_n[0] * mu, l.force_n[1] * mu],
-                    cop_m: [ar[0] + (l.cop_m[0] - ah[0]) / lambda, ar[1] + (l.cop_m[1] - ah[1]) / lambda],
+                    cop_m: [
+                        ar[0] + (l.cop_m[0] - ah[0]) / lambda,
+                        ar[1] + (l.cop_m[1] - ah[1]) / lambda,
+                    ],
                     free_moment_nm: l.free_moment_nm * mu / lambda,
                 }
             }));
@@ -77,14 +94,27 @@ pub fn scale_human_record(hid: &HumanId, robot: &Robot, strides_right: Vec<Strid
         out.qd.push(qd);
         out.qdd.push(qdd);
     }
-    Ok(RobotRecord { motion: out, loads, strides_right, strides_left, source: format!("recorded human walk scaled to the robot (λ = {lambda:.4}, μ = {mu:.4})") })
+    Ok(RobotRecord {
+        motion: out,
+        loads,
+        strides_right,
+        strides_left,
+        source: format!("recorded human walk scaled to the robot (λ = {lambda:.4}, μ = {mu:.4})"),
+    })
 }
 
 /// The embedded gait fixture on `robot`: `n_strides` periodic strides sampled at
 /// `sample_hz` (module header).
-pub fn embedded_record(robot: &Robot, sample_hz: f64, n_strides: usize) -> Result<RobotRecord, SizingError> {
+pub fn embedded_record(
+    robot: &Robot,
+    sample_hz: f64,
+    n_strides: usize,
+) -> Result<RobotRecord, SizingError> {
     if !(sample_hz.is_finite() && sample_hz >= 20.0) || n_strides == 0 {
-        return Err(SizingError::invalid("embedded_record", format!("needs sample_hz ≥ 20 and ≥ 1 stride, got {sample_hz} Hz, {n_strides}")));
+        return Err(SizingError::invalid(
+            "embedded_record",
+            format!("needs sample_hz ≥ 20 and ≥ 1 stride, got {sample_hz} Hz, {n_strides}"),
+        ));
     }
     let scaling = Scaling::to_robot(robot, TimeScaling::KeepCadence);
     let reference = ReferenceTrajectory::embedded(scaling)?;
@@ -111,11 +141,18 @@ pub fn embedded_record(robot: &Robot, sample_hz: f64, n_strides: usize) -> Resul
     // Positions from the periodic reference; rates and accelerations from the same 6 Hz
     // zero-lag filter and differences as the recorded data (this also smooths the small
     // kink the periodic fit leaves at heel strike).
-    let mut cols = vec![Vec::with_capacity(n); NQ];
+    let mut cols = (0..NQ)
+        .map(|_| Vec::with_capacity(n))
+        .collect::<Vec<Vec<f64>>>();
     for i in 0..n {
         let t = i as f64 / sample_hz;
         let (j, _, _) = reference.eval(t);
-        let (p, _, _) = reference.pelvis(t).ok_or_else(|| SizingError::invalid("embedded gait fixture", "has no pelvis path (pelvis_tilt, hip_tx, hip_ty)"))?;
+        let (p, _, _) = reference.pelvis(t).ok_or_else(|| {
+            SizingError::invalid(
+                "embedded gait fixture",
+                "has no pelvis path (pelvis_tilt, hip_tx, hip_ty)",
+            )
+        })?;
         for k in 0..3 {
             cols[k].push(p[k]);
         }
@@ -123,14 +160,20 @@ pub fn embedded_record(robot: &Robot, sample_hz: f64, n_strides: usize) -> Resul
             cols[3 + k].push(j[k]);
         }
     }
-    let ders = cols.iter().map(|c| derivatives(c, 1.0 / sample_hz, DEFAULT_CUTOFF_HZ)).collect::<Result<Vec<_>, _>>()?;
+    let ders = cols
+        .iter()
+        .map(|c| derivatives(c, 1.0 / sample_hz, DEFAULT_CUTOFF_HZ))
+        .collect::<Result<Vec<_>, _>>()?;
     for i in 0..n {
         let t = i as f64 / sample_hz;
         let q: [f64; NQ] = std::array::from_fn(|k| ders[k].q[i]);
         let qd: [f64; NQ] = std::array::from_fn(|k| ders[k].qd[i]);
         let qdd: [f64; NQ] = std::array::from_fn(|k| ders[k].qdd[i]);
         kinematics(&model, &mut data, &q, &qd);
-        for (foot, phase, dst) in [(Body::RightFoot, 0.0, &mut rec.loads.right), (Body::LeftFoot, left_phase, &mut rec.loads.left)] {
+        for (foot, phase, dst) in [
+            (Body::RightFoot, 0.0, &mut rec.loads.right),
+            (Body::LeftFoot, left_phase, &mut rec.loads.left),
+        ] {
             let u = (t / period - phase).rem_euclid(1.0) / stance_frac;
             dst.push((u <= 1.0).then(|| {
                 let fx = interpolate_linear(&stance.fraction, &stance.fx_n, u);
@@ -138,7 +181,11 @@ pub fn embedded_record(robot: &Robot, sample_hz: f64, n_strides: usize) -> Resul
                 let cx = interpolate_linear(&stance.fraction, &stance.cop_x_from_ankle_m, u);
                 // CoP cx ahead of the ankle (world x), on the ground line below the foot.
                 let a = point_position(&model, &data, foot, [0.0, 0.0]);
-                FootLoad2 { force_n: [fx, fy], cop_m: [a[0] + cx, ground], free_moment_nm: 0.0 }
+                FootLoad2 {
+                    force_n: [fx, fy],
+                    cop_m: [a[0] + cx, ground],
+                    free_moment_nm: 0.0,
+                }
             }));
         }
         rec.motion.time.push(t);
@@ -150,14 +197,21 @@ pub fn embedded_record(robot: &Robot, sample_hz: f64, n_strides: usize) -> Resul
 }
 
 /// Lowest contact-sphere bottom (world y) of either foot over `n` samples of `reference`.
-fn lowest_sole(robot: &Robot, reference: &ReferenceTrajectory, sample_hz: f64, n: usize) -> Result<f64, SizingError> {
+fn lowest_sole(
+    robot: &Robot,
+    reference: &ReferenceTrajectory,
+    sample_hz: f64,
+    n: usize,
+) -> Result<f64, SizingError> {
     let model = Model::new(robot)?;
     let mut data = Data::new(&model);
     let mut low = f64::INFINITY;
     for i in 0..n {
         let t = i as f64 / sample_hz;
         let (j, _, _) = reference.eval(t);
-        let Some((p, _, _)) = reference.pelvis(t) else { break };
+        let Some((p, _, _)) = reference.pelvis(t) else {
+            break;
+        };
         let mut q = [0.0; NQ];
         q[..3].copy_from_slice(&p);
         q[3..].copy_from_slice(&j);

@@ -29,13 +29,22 @@ impl SimmSpline {
         if n < 2 || y.len() != n {
             return Err(SizingError::invalid(
                 "SimmSpline",
-                format!("needs ≥ 2 knots with as many y as x values, got {} x and {} y", n, y.len()),
+                format!(
+                    "needs ≥ 2 knots with as many y as x values, got {} x and {} y",
+                    n,
+                    y.len()
+                ),
             ));
         }
         if let Some(i) = (1..n).find(|&i| x[i] <= x[i - 1] || !x[i].is_finite()) {
             return Err(SizingError::invalid(
                 "SimmSpline",
-                format!("x must be strictly increasing: x[{}] = {} after {}", i, x[i], x[i - 1]),
+                format!(
+                    "x must be strictly increasing: x[{}] = {} after {}",
+                    i,
+                    x[i],
+                    x[i - 1]
+                ),
             ));
         }
         let (b, c, d) = coefficients(&x, &y);
@@ -77,8 +86,7 @@ impl SimmSpline {
         for k in 0..n - 1 {
             let h = self.x[k + 1] - self.x[k];
             area += h
-                * (self.y[k]
-                    + h * (self.b[k] / 2.0 + h * (self.c[k] / 3.0 + h * self.d[k] / 4.0)));
+                * (self.y[k] + h * (self.b[k] / 2.0 + h * (self.c[k] / 3.0 + h * self.d[k] / 4.0)));
         }
         area / (self.x[n - 1] - self.x[0])
     }
@@ -153,6 +161,7 @@ fn coefficients(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;

@@ -40,7 +40,12 @@ pub struct JointStats {
 }
 
 /// Statistics of the six joints; `tau` is the generalised-force record on `motion`'s grid.
-pub fn joint_stats(motion: &Motion, tau: &[[f64; NQ]], right: &[Stride], left: &[Stride]) -> Vec<JointStats> {
+pub fn joint_stats(
+    motion: &Motion,
+    tau: &[[f64; NQ]],
+    right: &[Stride],
+    left: &[Stride],
+) -> Vec<JointStats> {
     let t = &motion.time;
     (0..6)
         .map(|j| {
@@ -48,9 +53,15 @@ pub fn joint_stats(motion: &Motion, tau: &[[f64; NQ]], right: &[Stride], left: &
             let strides = if j < 3 { right } else { left };
             let x: Vec<f64> = tau.iter().map(|g| g[k]).collect();
             let w: Vec<f64> = motion.qd.iter().map(|v| v[k]).collect();
-            let inside = |ti: f64| strides.is_empty() || strides.iter().any(|s| ti >= s.start_s - 1e-9 && ti <= s.end_s + 1e-9);
+            let inside = |ti: f64| {
+                strides.is_empty()
+                    || strides
+                        .iter()
+                        .any(|s| ti >= s.start_s - 1e-9 && ti <= s.end_s + 1e-9)
+            };
             let idx: Vec<usize> = (0..t.len()).filter(|&i| inside(t[i])).collect();
-            let (mut peak, mut signed, mut s2, mut wmax, mut pmax) = (0.0f64, 0.0, 0.0, 0.0f64, 0.0f64);
+            let (mut peak, mut signed, mut s2, mut wmax, mut pmax) =
+                (0.0f64, 0.0, 0.0, 0.0f64, 0.0f64);
             let mut points = Vec::with_capacity(idx.len());
             for &i in &idx {
                 if x[i].abs() > peak {
@@ -63,12 +74,23 @@ pub fn joint_stats(motion: &Motion, tau: &[[f64; NQ]], right: &[Stride], left: &
                 points.push((x[i].abs(), w[i].abs()));
             }
             let curves: Vec<Vec<f64>> = if strides.is_empty() {
-                vec![normalise_interval(t, &x, t[0], t[t.len() - 1], CYCLE_POINTS)]
+                vec![normalise_interval(
+                    t,
+                    &x,
+                    t[0],
+                    t[t.len() - 1],
+                    CYCLE_POINTS,
+                )]
             } else {
-                strides.iter().map(|s| normalise_interval(t, &x, s.start_s, s.end_s, CYCLE_POINTS)).collect()
+                strides
+                    .iter()
+                    .map(|s| normalise_interval(t, &x, s.start_s, s.end_s, CYCLE_POINTS))
+                    .collect()
             };
             let cycle = mean_sd_of(&curves);
-            let kpk = (0..cycle.mean.len()).max_by(|&a, &b| cycle.mean[a].abs().total_cmp(&cycle.mean[b].abs())).unwrap_or(0);
+            let kpk = (0..cycle.mean.len())
+                .max_by(|&a, &b| cycle.mean[a].abs().total_cmp(&cycle.mean[b].abs()))
+                .unwrap_or(0);
             JointStats {
                 joint: JOINT_NAMES[j].into(),
                 peak_nm: peak,

@@ -25,18 +25,34 @@ pub struct BracketMargin {
 }
 
 /// `σ = σ_fea · τ / τ_fea` and the margin against [`PROOF_STRENGTH_316_MPA`].
-pub fn bracket_margin(fea_stress_mpa: f64, fea_torque_nm: f64, torque_nm: f64) -> Result<BracketMargin, SizingError> {
-    if !(fea_stress_mpa > 0.0 && fea_torque_nm > 0.0 && torque_nm >= 0.0 && torque_nm.is_finite() && fea_stress_mpa.is_finite()) {
+pub fn bracket_margin(
+    fea_stress_mpa: f64,
+    fea_torque_nm: f64,
+    torque_nm: f64,
+) -> Result<BracketMargin, SizingError> {
+    if !(fea_stress_mpa > 0.0
+        && fea_torque_nm > 0.0
+        && torque_nm >= 0.0
+        && torque_nm.is_finite()
+        && fea_stress_mpa.is_finite())
+    {
         return Err(SizingError::invalid(
             "bracket_margin",
-            format!("needs FEA stress > 0, FEA torque > 0 and torque ≥ 0; got {fea_stress_mpa} MPa, {fea_torque_nm} N·m, {torque_nm} N·m"),
+            format!(
+                "needs FEA stress > 0, FEA torque > 0 and torque ≥ 0; got {fea_stress_mpa} MPa, {fea_torque_nm} N·m, {torque_nm} N·m"
+            ),
         ));
     }
     let stress = fea_stress_mpa * torque_nm.abs() / fea_torque_nm;
-    Ok(BracketMargin { torque_nm, stress_mpa: stress, safety_factor: PROOF_STRENGTH_316_MPA / stress })
+    Ok(BracketMargin {
+        torque_nm,
+        stress_mpa: stress,
+        safety_factor: PROOF_STRENGTH_316_MPA / stress,
+    })
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
@@ -48,7 +64,11 @@ mod tests {
         assert_relative_eq!(m.stress_mpa, 37.538, epsilon = 1e-12);
         assert_relative_eq!(m.safety_factor, 205.0 / 37.538, epsilon = 1e-12);
         // Linear: half the torque, half the stress.
-        assert_relative_eq!(bracket_margin(36.991, 80.0, 40.0).unwrap().stress_mpa, 18.4955, epsilon = 1e-12);
+        assert_relative_eq!(
+            bracket_margin(36.991, 80.0, 40.0).unwrap().stress_mpa,
+            18.4955,
+            epsilon = 1e-12
+        );
         assert!(bracket_margin(37.5, 0.0, 10.0).is_err());
     }
 }

@@ -64,28 +64,60 @@ pub struct Sizing {
 }
 
 /// Runs inverse dynamics on `rec` and sizes the motors (module header).
-pub fn size_robot(robot: &Robot, rec: &RobotRecord, opt: &SizingOptions) -> Result<Sizing, SizingError> {
+pub fn size_robot(
+    robot: &Robot,
+    rec: &RobotRecord,
+    opt: &SizingOptions,
+) -> Result<Sizing, SizingError> {
     if !(opt.ankle_share > 0.0 && opt.ankle_share <= 1.0) {
-        return Err(SizingError::invalid("ankle_share", format!("must be in (0, 1], got {}", opt.ankle_share)));
+        return Err(SizingError::invalid(
+            "ankle_share",
+            format!("must be in (0, 1], got {}", opt.ankle_share),
+        ));
     }
     let model = Model::new(robot)?;
     let mut data = Data::new(&model);
     let mut generalised = Vec::new();
     inverse_dynamics_series(&model, &mut data, &rec.motion, &rec.loads, &mut generalised)?;
-    let joints = joint_stats(&rec.motion, &generalised, &rec.strides_right, &rec.strides_left);
+    let joints = joint_stats(
+        &rec.motion,
+        &generalised,
+        &rec.strides_right,
+        &rec.strides_left,
+    );
     let group = |a: usize, b: usize, name: &str, share: f64| -> Demand {
         let (ja, jb) = (&joints[a], &joints[b]);
-        let mut points: Vec<(f64, f64)> = ja.points.iter().chain(jb.points.iter()).map(|&(t, w)| (t * share, w)).collect();
+        let mut points: Vec<(f64, f64)> = ja
+            .points
+            .iter()
+            .chain(jb.points.iter())
+            .map(|&(t, w)| (t * share, w))
+            .collect();
         points.shrink_to_fit();
-        Demand { joint: name.into(), peak_nm: ja.peak_nm.max(jb.peak_nm) * share, rms_nm: ja.rms_nm.max(jb.rms_nm) * share, points }
+        Demand {
+            joint: name.into(),
+            peak_nm: ja.peak_nm.max(jb.peak_nm) * share,
+            rms_nm: ja.rms_nm.max(jb.rms_nm) * share,
+            points,
+        }
     };
-    let demands = [group(0, 3, "hip", 1.0), group(1, 4, "knee", 1.0), group(2, 5, "ankle (per motor)", opt.ankle_share)];
-    let choices = demands.iter().map(|d| choose_motor(&opt.catalogue, d, opt.safety_factor)).collect::<Result<Vec<_>, _>>()?;
+    let demands = [
+        group(0, 3, "hip", 1.0),
+        group(1, 4, "knee", 1.0),
+        group(2, 5, "ankle (per motor)", opt.ankle_share),
+    ];
+    let choices = demands
+        .iter()
+        .map(|d| choose_motor(&opt.catalogue, d, opt.safety_factor))
+        .collect::<Result<Vec<_>, _>>()?;
     let all = Demand {
         joint: "all driven joints".into(),
         peak_nm: demands.iter().map(|d| d.peak_nm).fold(0.0, f64::max),
         rms_nm: demands.iter().map(|d| d.rms_nm).fold(0.0, f64::max),
-        points: demands.iter().flat_map(|d| d.points.iter().copied()).collect(),
+        points: demands
+            .iter()
+            .flat_map(|d| d.points.iter().copied())
+            .collect(),
     };
     let robot_motor = choose_motor(&opt.catalogue, &all, opt.safety_factor)?;
     let hip_peak = joints[0].peak_nm.max(joints[3].peak_nm);

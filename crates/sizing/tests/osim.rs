@@ -4,10 +4,17 @@
 //! and the default robot table of `fixtures/robot.json` (issue 2, derived from the same model
 //! by scaling 1.28/1.8034 in length and 60/72.6 in mass).
 
-use approx::assert_relative_eq;
-use biped_sizing::{HumanModel, HumanOptions, KneeChoice, OsimModel, SimmSpline, SizingError, scale_body};
+#![allow(clippy::unwrap_used)]
 
-const OSIM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/subject01/planar/subject01.osim");
+use approx::assert_relative_eq;
+use biped_sizing::{
+    HumanModel, HumanOptions, KneeChoice, OsimModel, SimmSpline, SizingError, scale_body,
+};
+
+const OSIM: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/data/subject01/planar/subject01.osim"
+);
 
 fn model() -> Option<OsimModel> {
     if !std::path::Path::new(OSIM).exists() {
@@ -22,13 +29,48 @@ fn body_parameters_match_the_data_readme_table() {
     let Some(m) = model() else { return };
     // shared/data/README.md, "Segment parameters of planar/subject01.osim" (5 digits).
     let table: [(&str, f64, [f64; 3], [f64; 3]); 7] = [
-        ("pelvis", 11.3752, [-0.07244, 0.0, 0.0], [0.10423, 0.08831, 0.05871]),
-        ("femur_r", 8.9840, [0.0, -0.19503, 0.0], [0.17022, 0.04462, 0.17950]),
-        ("tibia_r", 3.5810, [0.0, -0.18456, 0.0], [0.04757, 0.00481, 0.04823]),
-        ("talus_r", 0.0966, [0.0, 0.0, 0.0], [0.00120, 0.00120, 0.00120]),
-        ("calcn_r", 1.2074, [0.10271, 0.03081, 0.0], [0.00143, 0.00397, 0.00418]),
-        ("toes_l", 0.2092, [0.03554, 0.00616, 0.01797], [0.00010, 0.00020, 0.00010]),
-        ("torso", 33.0685, [-0.03239, 0.34551, 0.0], [1.66031, 0.85071, 1.61178]),
+        (
+            "pelvis",
+            11.3752,
+            [-0.07244, 0.0, 0.0],
+            [0.10423, 0.08831, 0.05871],
+        ),
+        (
+            "femur_r",
+            8.9840,
+            [0.0, -0.19503, 0.0],
+            [0.17022, 0.04462, 0.17950],
+        ),
+        (
+            "tibia_r",
+            3.5810,
+            [0.0, -0.18456, 0.0],
+            [0.04757, 0.00481, 0.04823],
+        ),
+        (
+            "talus_r",
+            0.0966,
+            [0.0, 0.0, 0.0],
+            [0.00120, 0.00120, 0.00120],
+        ),
+        (
+            "calcn_r",
+            1.2074,
+            [0.10271, 0.03081, 0.0],
+            [0.00143, 0.00397, 0.00418],
+        ),
+        (
+            "toes_l",
+            0.2092,
+            [0.03554, 0.00616, 0.01797],
+            [0.00010, 0.00020, 0.00010],
+        ),
+        (
+            "torso",
+            33.0685,
+            [-0.03239, 0.34551, 0.0],
+            [1.66031, 0.85071, 1.61178],
+        ),
     ];
     for (name, mass, com, inertia) in table {
         let b = m.body(name).unwrap();
@@ -48,8 +90,16 @@ fn body_parameters_match_the_data_readme_table() {
     assert_eq!(hip.child.body, "femur_l");
     assert_relative_eq!(hip.parent.translation_m[1], -0.06772, epsilon = 6e-6);
     assert_relative_eq!(hip.parent.translation_m[2], -0.08555, epsilon = 6e-6);
-    assert_relative_eq!(m.joint("ankle_r").unwrap().parent.translation_m[1], -0.42507, epsilon = 6e-6);
-    assert_relative_eq!(m.joint("back").unwrap().parent.translation_m[0], -0.10318, epsilon = 6e-6);
+    assert_relative_eq!(
+        m.joint("ankle_r").unwrap().parent.translation_m[1],
+        -0.42507,
+        epsilon = 6e-6
+    );
+    assert_relative_eq!(
+        m.joint("back").unwrap().parent.translation_m[0],
+        -0.10318,
+        epsilon = 6e-6
+    );
     assert_eq!(m.joint("knee_r").unwrap().kind, "CustomJoint");
     assert_eq!(m.joint("knee_r").unwrap().transform.len(), 6);
     assert_relative_eq!(m.gravity_mps2[1], -9.80665, epsilon = 1e-12);
@@ -57,7 +107,11 @@ fn body_parameters_match_the_data_readme_table() {
 
 #[test]
 fn simm_spline_matches_opensim() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/opensim/knee_spline.json")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/opensim/knee_spline.json"
+    ))
+    .unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let angles: Vec<f64> = serde_json::from_value(v["angles_rad"].clone()).unwrap();
     for axis in ["translation1", "translation2"] {
@@ -116,30 +170,61 @@ fn scaled_human_reproduces_the_default_robot_table() {
 #[test]
 fn knee_choice_moves_the_hinge_along_the_spline() {
     let Some(m) = model() else { return };
-    let at = |t| HumanModel::from_osim(&m, HumanOptions { knee: KneeChoice::AtAngle(t), ..Default::default() }).unwrap();
+    let at = |t| {
+        HumanModel::from_osim(
+            &m,
+            HumanOptions {
+                knee: KneeChoice::AtAngle(t),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
     // At the knot −0.174533 rad the hinge is the knot values × 1.14724 (the .osim file).
     let h = at(-0.174533);
     assert_relative_eq!(h.knee_in_femur_m[0], -0.0031 * 1.14724, epsilon = 1e-9);
     assert_relative_eq!(h.knee_in_femur_m[1], -0.3966 * 1.14724, epsilon = 1e-9);
-    assert_relative_eq!(h.thigh_offset_rad, (-0.0031f64).atan2(0.3966), epsilon = 1e-12);
+    assert_relative_eq!(
+        h.thigh_offset_rad,
+        (-0.0031f64).atan2(0.3966),
+        epsilon = 1e-12
+    );
     // Deeper flexion lengthens the hinge distance (y knots −0.4082 at −70°).
     assert!(at(-1.22173).robot.thigh_length_m() > h.robot.thigh_length_m() + 0.01);
-    let mean = HumanModel::from_osim(&m, HumanOptions { knee: KneeChoice::SplineMean, ..Default::default() }).unwrap();
+    let mean = HumanModel::from_osim(
+        &m,
+        HumanOptions {
+            knee: KneeChoice::SplineMean,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(mean.knee_in_femur_m[1] < -0.45 && mean.knee_in_femur_m[1] > -0.48);
 }
 
 #[test]
 fn bad_models_give_clear_errors() {
-    let e = OsimModel::from_str("<OpenSimDocument><Model name='x'><BodySet", "bad.osim").unwrap_err();
+    let e =
+        OsimModel::from_str("<OpenSimDocument><Model name='x'><BodySet", "bad.osim").unwrap_err();
     assert!(matches!(e, SizingError::Xml { line: 1, .. }), "{e}");
-    let e = OsimModel::from_str("<OpenSimDocument><Model name='x'><BodySet/></Model></OpenSimDocument>", "old.osim").unwrap_err();
+    let e = OsimModel::from_str(
+        "<OpenSimDocument><Model name='x'><BodySet/></Model></OpenSimDocument>",
+        "old.osim",
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("OpenSim 3"), "{e}");
     let body = "<OpenSimDocument><Model name='x'><BodySet><objects><Body name='pelvis'><mass>abc</mass></Body></objects></BodySet><JointSet><objects/></JointSet></Model></OpenSimDocument>";
     let e = OsimModel::from_str(body, "m.osim").unwrap_err();
-    assert!(e.to_string().contains("`abc` is not a finite number") && e.to_string().contains("mass"), "{e}");
+    assert!(
+        e.to_string().contains("`abc` is not a finite number") && e.to_string().contains("mass"),
+        "{e}"
+    );
     let ok = "<OpenSimDocument><Model name='x'><BodySet><objects><Body name='pelvis'><mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia></Body></objects></BodySet><JointSet><objects/></JointSet></Model></OpenSimDocument>";
     let m = OsimModel::from_str(ok, "m.osim").unwrap();
     let e = HumanModel::from_osim(&m, HumanOptions::default()).unwrap_err();
-    assert!(matches!(&e, SizingError::MissingBody { body, .. } if body == "torso"), "{e}");
+    assert!(
+        matches!(&e, SizingError::MissingBody { body, .. } if body == "torso"),
+        "{e}"
+    );
     assert!(e.to_string().contains("pelvis"), "{e}");
 }

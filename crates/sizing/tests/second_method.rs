@@ -4,12 +4,24 @@
 //! `inverse_dynamics_with_loads`. Also: the load's generalised force equals the explicit
 //! Jacobian transpose `J_pᵀF + J_θᵀM` built from `point_jacobian` (another route through dyn).
 
+#![allow(clippy::unwrap_used)]
+
 use approx::assert_relative_eq;
-use biped_dyn::{Body, Data, Integrator, Method, Model, NQ, State, forward_dynamics, kinematics, point_jacobian, point_position, step};
+use biped_dyn::{
+    Body, Data, Integrator, Method, Model, NQ, State, forward_dynamics, kinematics, point_jacobian,
+    point_position, step,
+};
 use biped_sizing::{FootLoad2, add_foot_load, inverse_dynamics_with_loads};
 
 fn torques(t: f64) -> [f64; 6] {
-    [20.0 * (3.0 * t).sin(), -15.0 + 5.0 * t, 8.0 * (5.0 * t).cos(), -10.0, 12.0 * (2.0 * t).sin(), 4.0]
+    [
+        20.0 * (3.0 * t).sin(),
+        -15.0 + 5.0 * t,
+        8.0 * (5.0 * t).cos(),
+        -10.0,
+        12.0 * (2.0 * t).sin(),
+        4.0,
+    ]
 }
 
 #[test]
@@ -23,7 +35,11 @@ fn forward_then_inverse_returns_the_applied_torques() {
     q0[4] = -0.4;
     q0[5] = 0.1;
     q0[6] = -0.2;
-    let mut s = State { t: 0.0, q: q0, qd: [0.0; NQ] };
+    let mut s = State {
+        t: 0.0,
+        q: q0,
+        qd: [0.0; NQ],
+    };
     // The foot load: a fixed force at a foot-fixed point 5 cm ahead of the ankle, plus a free
     // moment, both constant in the world.
     let (f, m) = ([30.0, 250.0], 3.0);
@@ -31,23 +47,49 @@ fn forward_then_inverse_returns_the_applied_torques() {
     let mut max_err: f64 = 0.0;
     let mut max_res: f64 = 0.0;
     for k in 0..300 {
-        let mut applied = |model: &Model, data: &Data, t: f64, _q: &[f64; NQ], _qd: &[f64; NQ], out: &mut [f64; NQ]| {
+        let mut applied = |model: &Model,
+                           data: &Data,
+                           t: f64,
+                           _q: &[f64; NQ],
+                           _qd: &[f64; NQ],
+                           out: &mut [f64; NQ]| {
             let tau = torques(t);
             for i in 0..6 {
                 out[3 + i] += tau[i];
             }
             let p = point_position(model, data, Body::RightFoot, local);
-            add_foot_load(data, Body::RightFoot, &FootLoad2 { force_n: f, cop_m: p, free_moment_nm: m }, out);
+            add_foot_load(
+                data,
+                Body::RightFoot,
+                &FootLoad2 {
+                    force_n: f,
+                    cop_m: p,
+                    free_moment_nm: m,
+                },
+                out,
+            );
         };
         if k % 10 == 0 {
             // q̈ by forward dynamics with the same generalised force, then inverse dynamics.
             kinematics(&model, &mut data, &s.q, &s.qd);
             let p = point_position(&model, &data, Body::RightFoot, local);
-            let load = FootLoad2 { force_n: f, cop_m: p, free_moment_nm: m };
+            let load = FootLoad2 {
+                force_n: f,
+                cop_m: p,
+                free_moment_nm: m,
+            };
             let mut qgen = [0.0; NQ];
             applied(&model, &data, s.t, &s.q, &s.qd, &mut qgen);
             let qdd = forward_dynamics(&model, &mut data, &s.q, &s.qd, &qgen).unwrap();
-            let back = inverse_dynamics_with_loads(&model, &mut data, &s.q, &s.qd, &qdd, Some(&load), None);
+            let back = inverse_dynamics_with_loads(
+                &model,
+                &mut data,
+                &s.q,
+                &s.qd,
+                &qdd,
+                Some(&load),
+                None,
+            );
             let tau = torques(s.t);
             for i in 0..6 {
                 max_err = max_err.max((back[3 + i] - tau[i]).abs());
@@ -72,16 +114,29 @@ fn foot_load_equals_explicit_jacobian_transpose() {
     kinematics(&model, &mut data, &q, &[0.0; NQ]);
     for foot in [Body::RightFoot, Body::LeftFoot] {
         let p = point_position(&model, &data, foot, [0.07, -0.05]);
-        let load = FootLoad2 { force_n: [-40.0, 600.0], cop_m: p, free_moment_nm: 2.5 };
+        let load = FootLoad2 {
+            force_n: [-40.0, 600.0],
+            cop_m: p,
+            free_moment_nm: 2.5,
+        };
         let mut a = [0.0; NQ];
         add_foot_load(&data, foot, &load, &mut a);
         let mut j = [[0.0; NQ]; 2];
         point_jacobian(&data, foot, p, &mut j);
         // The foot angle depends on q_UB and the leg's three joints (eq. 3.5).
-        let legs = if foot == Body::RightFoot { [3, 4, 5] } else { [6, 7, 8] };
+        let legs = if foot == Body::RightFoot {
+            [3, 4, 5]
+        } else {
+            [6, 7, 8]
+        };
         for i in 0..NQ {
-            let jt = if i == 2 || legs.contains(&i) { 1.0 } else { 0.0 };
-            let b = j[0][i] * load.force_n[0] + j[1][i] * load.force_n[1] + jt * load.free_moment_nm;
+            let jt = if i == 2 || legs.contains(&i) {
+                1.0
+            } else {
+                0.0
+            };
+            let b =
+                j[0][i] * load.force_n[0] + j[1][i] * load.force_n[1] + jt * load.free_moment_nm;
             assert_relative_eq!(a[i], b, epsilon = 1e-10);
         }
         // Finite differences of the point's position give the Jacobian (third route).
