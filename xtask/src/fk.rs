@@ -45,9 +45,7 @@ pub fn run(args: &Args) -> Result<()> {
     if args.deg {
         q.iter_mut().for_each(|v| *v = v.to_radians());
     }
-    chain
-        .check_q(&q)
-        .map_err(|e| bad(format!("--q: {e}")))?;
+    chain.check_q(&q).map_err(|e| bad(format!("--q: {e}")))?;
     let out = chain.limit_violations(&q);
     if args.check_limits {
         chain
@@ -75,9 +73,17 @@ pub fn run(args: &Args) -> Result<()> {
                 "min_rad": v.min, "max_rad": v.max})).collect::<Vec<_>>(),
         }))?;
     } else {
-        println!("end pose of {} ({} DH, {}):", chain.name, format!("{:?}", chain.convention).to_lowercase(), chain.unit.as_str());
+        println!(
+            "end pose of {} ({} DH, {}):",
+            chain.name,
+            format!("{:?}", chain.convention).to_lowercase(),
+            chain.unit.as_str()
+        );
         for r in rows {
-            println!("  [{:>10.4} {:>10.4} {:>10.4} {:>10.4}]", r[0], r[1], r[2], r[3]);
+            println!(
+                "  [{:>10.4} {:>10.4} {:>10.4} {:>10.4}]",
+                r[0], r[1], r[2], r[3]
+            );
         }
     }
     Ok(())
@@ -150,7 +156,10 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
             format!(
                 "no: {}",
                 viol.iter()
-                    .map(|v| format!("{} = {:.4} rad outside [{:.4}, {:.4}]", v.joint, v.value, v.min, v.max))
+                    .map(|v| format!(
+                        "{} = {:.4} rad outside [{:.4}, {:.4}]",
+                        v.joint, v.value, v.min, v.max
+                    ))
                     .collect::<Vec<_>>()
                     .join("; ")
             )

@@ -16,6 +16,7 @@ mod report;
 mod reproduce;
 mod sizing;
 mod walk;
+mod walk_figures;
 mod workspace;
 
 use std::process::ExitCode;

@@ -110,14 +110,6 @@ pub struct Figure {
 }
 
 impl Figure {
-    /// A figure of one panel.
-    pub fn single(panel: Panel) -> Self {
-        Figure {
-            panels: vec![panel],
-            cols: 1,
-            panel_size: (800, 500),
-        }
-    }
     /// A grid of panels with `cols` columns.
     pub fn grid(panels: Vec<Panel>, cols: usize) -> Self {
         Figure {
@@ -140,12 +132,14 @@ impl Figure {
         {
             let root = SVGBackend::new(&svg, size).into_drawing_area();
             self.draw(&root, rows)?;
-            root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
+            root.present()
+                .map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
         }
         {
             let root = BitMapBackend::new(&png, size).into_drawing_area();
             self.draw(&root, rows)?;
-            root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+            root.present()
+                .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
         }
         Ok(vec![svg, png])
     }
@@ -210,7 +204,11 @@ fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
         return ((0.0, 1.0), (0.0, 1.0));
     }
     let pad = |a: f64, b: f64| {
-        let span = if b - a > 1e-12 { b - a } else { a.abs().max(1.0) };
+        let span = if b - a > 1e-12 {
+            b - a
+        } else {
+            a.abs().max(1.0)
+        };
         (a - 0.05 * span, b + 0.05 * span)
     };
     let (mut xr, mut yr) = (pad(x0, x1), pad(y0, y1));
@@ -273,7 +271,9 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
             .iter()
             .filter_map(|&(x, y)| transform(p, y).map(|y| (x, y)))
             .collect();
-        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2));
+        let legend = move |(x, y): (i32, i32)| {
+            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+        };
         match s.kind {
             Kind::Line => {
                 let a = chart
@@ -295,7 +295,10 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
             }
             Kind::Points(r) => {
                 let a = chart
-                    .draw_series(pts.into_iter().map(|xy| Circle::new(xy, r, c.mix(0.6).filled())))
+                    .draw_series(
+                        pts.into_iter()
+                            .map(|xy| Circle::new(xy, r, c.mix(0.6).filled())),
+                    )
                     .map_err(|e| anyhow!("{e}"))?;
                 if !s.label.is_empty() {
                     a.label(&s.label)
@@ -332,12 +335,14 @@ pub fn save_cloud3d(
     {
         let root = SVGBackend::new(&svg, (700, 600)).into_drawing_area();
         draw_cloud3d(&root, points, title, labels)?;
-        root.present().map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
     }
     {
         let root = BitMapBackend::new(&png, (700, 600)).into_drawing_area();
         draw_cloud3d(&root, points, title, labels)?;
-        root.present().map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
+        root.present()
+            .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
     }
     Ok(vec![svg, png])
 }
@@ -390,7 +395,10 @@ fn draw_cloud3d<DB: DrawingBackend>(
         .map_err(|e| anyhow!("{e}"))?;
     // Axis names as a note (plotters' 3-D axes carry no titles).
     root.draw(&Text::new(
-        format!("vertical axis: {}; horizontal axes: {} and {}", labels[2], labels[0], labels[1]),
+        format!(
+            "vertical axis: {}; horizontal axes: {} and {}",
+            labels[2], labels[0], labels[1]
+        ),
         (10, 580),
         ("sans-serif", 12),
     ))

@@ -124,8 +124,8 @@ impl Report {
         let path = cli::fixture("report_numbers.json");
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read {}", path.display()))?;
-        let numbers: Vec<ReportNumber> = serde_json::from_str(&text)
-            .with_context(|| format!("malformed {}", path.display()))?;
+        let numbers: Vec<ReportNumber> =
+            serde_json::from_str(&text).with_context(|| format!("malformed {}", path.display()))?;
         cli::ensure_dir(out)?;
         Ok(Report {
             out: out.to_path_buf(),
@@ -146,7 +146,9 @@ impl Report {
 
     /// Table cell for the report's number `id` (or "?" when missing).
     pub fn cell(&self, id: &str) -> String {
-        self.number(id).map(|n| n.cell()).unwrap_or_else(|_| "?".into())
+        self.number(id)
+            .map(|n| n.cell())
+            .unwrap_or_else(|_| "?".into())
     }
 
     /// Starts a new section and returns it.
@@ -162,6 +164,29 @@ impl Report {
     /// Stores a scenario's JSON result under `key` in `summary.json`.
     pub fn summary(&mut self, key: &str, value: Value) {
         self.summary.insert(key.to_string(), value);
+    }
+
+    /// Adds the appendix listing every published number of the report.
+    pub fn appendix_numbers(&mut self) {
+        let rows: Vec<(String, String, String)> = self
+            .numbers
+            .iter()
+            .map(|n| {
+                (
+                    format!("§{} {}", n.section, n.quantity),
+                    n.cell(),
+                    n.id.clone(),
+                )
+            })
+            .collect();
+        let s = self.section("Appendix: the report's published numbers");
+        s.text(
+            "Every number of the design report as `fixtures/report_numbers.json` holds it \
+             (from `../shared/reference/report-en.md`); the sections above compare them.",
+        );
+        for (q, v, id) in rows {
+            s.row(q, v, "—", format!("id `{id}`"));
+        }
     }
 
     /// Writes `report.md`, `report_table.md`, `report_table.csv` and `summary.json`.
@@ -181,7 +206,8 @@ impl Report {
                  reproduction.\n"
             );
         }
-        let mut table = String::from("| section | quantity | report | ours | note |\n|---|---|---|---|---|\n");
+        let mut table =
+            String::from("| section | quantity | report | ours | note |\n|---|---|---|---|---|\n");
         let mut csv = String::from("section,quantity,report,ours,note\n");
         for s in &self.sections {
             let _ = writeln!(md, "## {}\n", s.title);
@@ -228,7 +254,10 @@ impl Report {
         cli::write_text(&self.out.join("report.md"), &md)?;
         cli::write_text(&self.out.join("report_table.md"), &table)?;
         cli::write_text(&self.out.join("report_table.csv"), &csv)?;
-        cli::write_json(&self.out.join("summary.json"), &Value::Object(self.summary.clone()))?;
+        cli::write_json(
+            &self.out.join("summary.json"),
+            &Value::Object(self.summary.clone()),
+        )?;
         Ok(())
     }
 }

@@ -4,7 +4,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
+
+use crate::cli;
 
 use crate::report::Report;
 
@@ -22,13 +24,24 @@ pub struct Args {
 /// Runs all scenarios and writes the report.
 pub fn run(args: &Args) -> Result<()> {
     let mut rep = Report::new(&args.out, args.quick)?;
-    crate::fk::reproduce(&mut rep)?;
-    crate::workspace::reproduce(&mut rep)?;
-    crate::pso_bench::reproduce(&mut rep)?;
-    crate::gait::reproduce(&mut rep)?;
-    crate::dynamics::reproduce(&mut rep)?;
-    crate::sizing::reproduce(&mut rep)?;
-    crate::walk::reproduce(&mut rep)?;
+    type Scenario = fn(&mut Report) -> Result<()>;
+    let scenarios: [(&str, Scenario); 7] = [
+        ("FK example", crate::fk::reproduce),
+        ("workspace", crate::workspace::reproduce),
+        ("gait", crate::gait::reproduce),
+        ("dynamics", crate::dynamics::reproduce),
+        ("sizing", crate::sizing::reproduce),
+        ("PSO", crate::pso_bench::reproduce),
+        ("walking", crate::walk::reproduce),
+    ];
+    let pb = cli::progress(scenarios.len() as u64, "reproduce");
+    for (name, scenario) in scenarios {
+        pb.set_message(name);
+        scenario(&mut rep).with_context(|| format!("scenario {name:?}"))?;
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    rep.appendix_numbers();
     rep.write()?;
     eprintln!("report written to {}", args.out.join("report.md").display());
     Ok(())

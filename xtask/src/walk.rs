@@ -16,17 +16,17 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use biped_gait::{WriteOptions, write_csv, write_storage};
+use biped_gait::{WriteOptions, write_storage};
 use biped_pso::UpdateForm;
 use biped_sim::{
     Derivative, JOINT_NAMES, Mode, Plant, PlantConfig, Recorder, Scheme, WalkConfig, WalkOutcome,
-    describe_fall, stick_figure, walk,
+    describe_fall, walk,
 };
 use serde_json::{Value, json};
 
 use crate::cli::{self, bad};
-use crate::plot::{Figure, Panel, Series};
 use crate::report::Report;
+use crate::walk_figures::{fig_4_3, fig_4_4, filmstrip};
 
 /// Flags of `cargo xtask walk`.
 #[derive(clap::Args, Debug, Clone)]
@@ -85,12 +85,17 @@ impl Args {
 }
 
 /// A finished walk with what it needs for outputs.
-struct Run {
-    plant: Plant,
-    cfg: WalkConfig,
-    out: WalkOutcome,
-    table: biped_gait::Table,
-    wall_s: f64,
+pub(crate) struct Run {
+    /// The plant that ran.
+    pub plant: Plant,
+    /// The walk's settings.
+    pub cfg: WalkConfig,
+    /// What happened.
+    pub out: WalkOutcome,
+    /// The recorded series.
+    pub table: biped_gait::Table,
+    /// Wall time of the walk, s.
+    pub wall_s: f64,
 }
 
 fn parse(args: &Args) -> Result<(PlantConfig, WalkConfig)> {
@@ -272,7 +277,7 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn col<'a>(t: &'a biped_gait::Table, name: &str) -> Result<&'a [f64]> {
+pub(crate) fn col<'a>(t: &'a biped_gait::Table, name: &str) -> Result<&'a [f64]> {
     t.column(name)
         .with_context(|| format!("series column {name}"))
 }
@@ -285,15 +290,19 @@ fn write_outputs(r: &Run, dir: &Path, stem: &str) -> Result<()> {
         r.plant.config.mode.name(),
         r.cfg.scheme.name()
     );
-    write_csv(&r.table, &dir.join(format!("{stem}_series.csv")))?;
+    let update = format!("{:?}", r.cfg.update).to_lowercase();
+    let csv = format!(
+        "# {label}, pso_update = {update}, derivative = {}, dt = {} s (biped-sim; SI units, rad)\n{}",
+        r.plant.config.pd.derivative.name(),
+        r.plant.dt(),
+        biped_gait::csv_string(&r.table)
+    );
+    cli::write_text(&dir.join(format!("{stem}_series.csv")), &csv)?;
     let mut sto = r.table.clone();
     sto.header
         .push(("mode".into(), r.plant.config.mode.name().into()));
     sto.header.push(("pso".into(), r.cfg.scheme.name().into()));
-    sto.header.push((
-        "pso_update".into(),
-        format!("{:?}", r.cfg.update).to_lowercase(),
-    ));
+    sto.header.push(("pso_update".into(), update));
     write_storage(
         &sto,
         &dir.join(format!("{stem}_series.sto")),
@@ -328,141 +337,6 @@ fn write_outputs(r: &Run, dir: &Path, stem: &str) -> Result<()> {
     Ok(())
 }
 
-/// Fig. 4.3: left hip, knee, ankle angle and rate against the reference.
-fn fig_4_3(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<()> {
-    let t = &r.table.time;
-    let mut panels = Vec::new();
-    for (rate, unit) in [(false, "deg"), (true, "deg/s")] {
-        for (j, name) in [(6, "hip_l"), (7, "knee_l"), (8, "ankle_l")] {
-            let sfx = if rate { "_dot" } else { "" };
-            let q = col(&r.table, &format!("{}{sfx}", biped_dyn_name(j)))?;
-            let qr = col(&r.table, &format!("ref_{name}{sfx}"))?;
-            let pts = |v: &[f64]| t.iter().zip(v).map(|(a, b)| (*a, b.to_degrees())).collect();
-            panels.push(Panel {
-                title: format!("{name} {} ({label})", if rate { "rate" } else { "angle" }),
-                x_label: "t (s)".into(),
-                y_label: format!("{name} ({unit})"),
-                series: vec![
-                    Series::dashed("reference", pts(qr), 1),
-                    Series::line("robot", pts(q), 0),
-                ],
-                ..Panel::default()
-            });
-        }
-    }
-    Figure::grid(panels, 3).save(dir, stem)?;
-    Ok(())
-}
-
-fn biped_dyn_name(i: usize) -> &'static str {
-    [
-        "x_UB", "y_UB", "q_UB", "q_rh", "q_rk", "q_ra", "q_lh", "q_lk", "q_la",
-    ][i]
-}
-
-/// Fig. 4.4: left-hip K_P and K_D of every particle per iteration, and the global best.
-fn fig_4_4(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<()> {
-    let mut panels = Vec::new();
-    for (idx, name) in [(3usize, "K_P left hip"), (9, "K_D left hip")] {
-        let mut cloud = Vec::new();
-        let mut best = Vec::new();
-        for it in &r.out.iterations {
-            for x in it.positions.chunks_exact(12) {
-                cloud.push((it.t_start_s, x[idx]));
-            }
-            best.push((it.t_end_s, it.best_x[idx]));
-        }
-        panels.push(Panel {
-            title: format!("{name}: every particle and the global best ({label})"),
-            x_label: "t (s)".into(),
-            y_label: name.into(),
-            series: vec![
-                Series::points("particles", cloud, 0, 2),
-                Series::line("global best", best, 3),
-            ],
-            ..Panel::default()
-        });
-    }
-    Figure::grid(panels, 2).save(dir, stem)?;
-    Ok(())
-}
-
-/// A stick-figure filmstrip (SVG): one figure every 0.1 s, at its true x, and an animated
-/// figure (SMIL) replaying the walk.
-fn filmstrip(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<()> {
-    let t = &r.table.time;
-    let q: Vec<&[f64]> = (0..9)
-        .map(|i| col(&r.table, biped_dyn_name(i)))
-        .collect::<Result<_>>()?;
-    let model = &r.plant.model;
-    let mut data = biped_dyn_data(model);
-    let trunk = 1.28 - model.standing_hip_height_m;
-    let every = ((0.1
-        / (t.get(1).copied().unwrap_or(0.1) - t.first().copied().unwrap_or(0.0)).max(1e-9))
-    .round() as usize)
-        .max(1);
-    let frames: Vec<usize> = (0..t.len()).step_by(every).collect();
-    let figs: Vec<_> = frames
-        .iter()
-        .map(|&k| {
-            let qq: [f64; 9] = std::array::from_fn(|i| q[i][k]);
-            stick_figure(model, &mut data, &qq, trunk)
-        })
-        .collect();
-    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for f in &figs {
-        for p in [f.trunk_top, f.hip]
-            .iter()
-            .chain(f.right.iter())
-            .chain(f.left.iter())
-        {
-            xmin = xmin.min(p[0]);
-            xmax = xmax.max(p[0]);
-        }
-    }
-    if !xmin.is_finite() {
-        (xmin, xmax) = (0.0, 1.0);
-    }
-    let scale = 300.0; // px per m
-    let (w, h) = (((xmax - xmin + 0.4) * scale).max(400.0), 1.6 * scale);
-    let px = |p: [f64; 2]| ((p[0] - xmin + 0.2) * scale, (1.45 - p[1]) * scale);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="14">Stick figures every 0.1 s: {label}. {}</text><line x1="0" y1="{:.1}" x2="{w:.0}" y2="{:.1}" stroke="#444"/>"##,
-        describe_fall(&r.out.fall),
-        px([0.0, 0.0]).1,
-        px([0.0, 0.0]).1
-    );
-    let poly = |pts: &[[f64; 2]], color: &str, op: f64| {
-        let p: Vec<String> = pts
-            .iter()
-            .map(|&p| {
-                let (x, y) = px(p);
-                format!("{x:.1},{y:.1}")
-            })
-            .collect();
-        format!(
-            r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="2" stroke-opacity="{op:.2}"/>"#,
-            p.join(" ")
-        )
-    };
-    for f in &figs {
-        s.push_str(&poly(&[f.trunk_top, f.hip], "#333", 0.5));
-        let leg = |l: &[[f64; 2]; 4]| [f.hip, l[0], l[1], l[2], l[3], l[1]];
-        s.push_str(&poly(&leg(&f.right), "#d62728", 0.5));
-        s.push_str(&poly(&leg(&f.left), "#1f77b4", 0.5));
-        s.push('\n');
-    }
-    s.push_str("</svg>\n");
-    cli::write_text(&dir.join(format!("{stem}.svg")), &s)?;
-    Ok(())
-}
-
-fn biped_dyn_data(model: &biped_sim::Model) -> biped_sim::Data {
-    biped_sim::Data::new(model)
-}
-
 /// Adds both modes to `cargo xtask reproduce`.
 pub fn reproduce(rep: &mut Report) -> Result<()> {
     let seconds = if rep.quick {
@@ -472,8 +346,15 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
     };
     let wall_report = rep.number("sim.wall_s")?.f64()?;
     let settle_report = rep.number("sim.gains_settle_s")?.f64()?;
+    let settle_from = rep.number("sim.gbest_settled_from_s")?.f64()?;
     let dir = rep.out.clone();
     let mut runs = Vec::new();
+    let windows: &[f64] = if rep.quick {
+        &[2.0, 20.0]
+    } else {
+        &[2.0, 20.0, 200.0]
+    };
+    let bar = cli::progress(3 + windows.len() as u64, "walk");
     for (mode, pso) in [
         ("report", "online"),
         ("supported", "online"),
@@ -486,19 +367,16 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         write_outputs(&r, &dir, &stem)?;
         rep.summary(&stem, summary(&r));
         runs.push((stem, r));
+        bar.inc(1);
     }
     // Window study (snapshot, supported): what the judging window does.
-    let windows: &[f64] = if rep.quick {
-        &[2.0, 20.0]
-    } else {
-        &[2.0, 20.0, 200.0]
-    };
     let mut window_rows = Vec::new();
     for &w in windows {
         let mut a = Args::defaults("supported", "snapshot", seconds);
         a.window_ms = w;
         a.record_every = 1000;
         let r = simulate(&a)?;
+        bar.inc(1);
         let rms = r.out.stats.rms_error_rad();
         let mean = rms.iter().sum::<f64>() / 6.0;
         window_rows.push((
@@ -509,6 +387,7 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
             r.wall_s,
         ));
     }
+    bar.finish_and_clear();
     let quick = rep.quick;
     let s = rep.section("Walking simulation (report §4.1, §4.3): PD tracking with online PSO");
     s.text(format!(
@@ -520,6 +399,17 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
          this machine (shared 2-core VM), the report's from MATLAB on an i7-12700: different machines.",
         if quick { " (quick run)" } else { "" }
     ));
+    s.text(
+        "Findings: the free trunk (report mode) tips backwards past 60° within about 1 s in every \
+         variant; the joint tracking the report shows is reachable only with the trunk carried \
+         (supported mode, residuals below). The global best is set in the first iteration and \
+         never changes: the walk starts on the reference, so the first costs are the lowest any \
+         particle will see, and the bests remember costs from states that no longer exist. With \
+         w = 1, c1 = c2 = 2 the particles pile up on the bounds 0 and 120 instead of converging \
+         (erratum 8). Stick-figure filmstrips: `walk_<mode>_<pso>_filmstrip.svg`; series in \
+         `walk_<mode>_<pso>_series.{csv,sto}`, every particle's gains in `…_gains.csv`. See \
+         docs/walking.md.",
+    );
     for (stem, r) in &runs {
         let o = &r.out;
         let rms = o.stats.rms_error_rad().map(f64::to_degrees);
@@ -545,7 +435,7 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         );
         s.row(
             format!("global best settled, {tag}"),
-            format!("between 2 and {settle_report} s (Fig. 4.4)"),
+            format!("between {settle_from} and {settle_report} s (Fig. 4.4)"),
             gbest_settled_s(o).map(|t| format!("{t:.2} s")).unwrap_or_else(|| "-".into()),
             format!(
                 "last change of gbest; {:.0} % of particles within ±5 of gbest K_P(left hip) at the end",

@@ -89,11 +89,17 @@ pub fn run(args: &Args) -> Result<()> {
         cli::print_json(&j)?;
     } else {
         let u = chain.unit.as_str();
-        println!("workspace of {} ({} samples, seed {}):", chain.name, ws.samples, ws.seed);
+        println!(
+            "workspace of {} ({} samples, seed {}):",
+            chain.name, ws.samples, ws.seed
+        );
         for (k, n) in ["x", "y", "z"].iter().enumerate() {
             println!("  {n}: {:.4} … {:.4} {u}", ws.min[k], ws.max[k]);
         }
-        println!("  occupied volume: {:.6} {u}³ ({} voxels of {:.4} {u})", ws.volume, ws.occupied_voxels, ws.voxel);
+        println!(
+            "  occupied volume: {:.6} {u}³ ({} voxels of {:.4} {u})",
+            ws.volume, ws.occupied_voxels, ws.voxel
+        );
     }
     Ok(())
 }
@@ -129,7 +135,11 @@ pub fn figures(ws: &Workspace, chain: &Chain, dir: &Path, stem: &str) -> Result<
     plot::save_cloud3d(
         &ws.points,
         &format!("Workspace of {} ({} samples)", chain.name, ws.samples),
-        [&format!("x ({u})"), &format!("y ({u})"), &format!("z ({u})")],
+        [
+            &format!("x ({u})"),
+            &format!("y ({u})"),
+            &format!("z ({u})"),
+        ],
         dir,
         &format!("{stem}_3d"),
     )?;
@@ -178,15 +188,26 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         robot.shank_length_m()
     ));
     for (id, cell, ours) in rows {
-        s.row(id.trim_start_matches("ws."), cell, format!("{ours:.1} mm"), "default robot, corrected Table 2.1");
+        s.row(
+            id.trim_start_matches("ws."),
+            cell,
+            format!("{ours:.1} mm"),
+            "default robot, corrected Table 2.1",
+        );
     }
     s.row(
         "occupied volume",
         "not given",
-        format!("{:.4} m³ ({} voxels of 20 mm)", ws.volume, ws.occupied_voxels),
+        format!(
+            "{:.4} m³ ({} voxels of 20 mm)",
+            ws.volume, ws.occupied_voxels
+        ),
         "voxel-occupancy estimate; grows with N and with finer voxels",
     );
-    s.figure("Workspace: XY, XZ and YZ projections (our Fig. 2.3)", "workspace_planes");
+    s.figure(
+        "Workspace: XY, XZ and YZ projections (our Fig. 2.3)",
+        "workspace_planes",
+    );
     s.figure("Workspace: 3-D view", "workspace_3d");
     rep.summary("workspace", to_json(&ws, &chain));
     Ok(())

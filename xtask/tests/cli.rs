@@ -19,7 +19,10 @@ fn xtask(args: &[&str]) -> (i32, String, String) {
 fn assert_bad(args: &[&str], needle: &str) {
     let (code, _, err) = xtask(args);
     assert_eq!(code, 2, "exit code for {args:?}; stderr: {err}");
-    assert!(err.contains(needle), "stderr for {args:?} lacks {needle:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "stderr for {args:?} lacks {needle:?}: {err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "one line expected: {err}");
 }
@@ -28,7 +31,13 @@ fn assert_bad(args: &[&str], needle: &str) {
 #[test]
 fn fk_json_reproduces_the_report_example() {
     let (code, out, _) = xtask(&[
-        "fk", "--chain", "fixtures/report_chain.json", "--q", "0,60,0,0,60,0,0", "--deg", "--json",
+        "fk",
+        "--chain",
+        "fixtures/report_chain.json",
+        "--q",
+        "0,60,0,0,60,0,0",
+        "--deg",
+        "--json",
     ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
@@ -43,23 +52,46 @@ fn fk_json_reproduces_the_report_example() {
 
 #[test]
 fn fk_bad_input_exits_2() {
-    assert_bad(&["fk", "--chain", "no/such.json", "--q", "0"], "no/such.json");
     assert_bad(
-        &["fk", "--chain", "fixtures/report_chain.json", "--q", "0,0,0"],
+        &["fk", "--chain", "no/such.json", "--q", "0"],
+        "no/such.json",
+    );
+    assert_bad(
+        &[
+            "fk",
+            "--chain",
+            "fixtures/report_chain.json",
+            "--q",
+            "0,0,0",
+        ],
         "7 joints, but 3",
     );
     assert_bad(
-        &["fk", "--chain", "fixtures/report_chain.json", "--q", "0,a,0,0,0,0,0"],
+        &[
+            "fk",
+            "--chain",
+            "fixtures/report_chain.json",
+            "--q",
+            "0,a,0,0,0,0,0",
+        ],
         "not a number",
     );
     assert_bad(
         &[
-            "fk", "--chain", "fixtures/report_chain.json", "--q", "0,60,0,0,60,0,0", "--deg",
+            "fk",
+            "--chain",
+            "fixtures/report_chain.json",
+            "--q",
+            "0,60,0,0,60,0,0",
+            "--deg",
             "--check-limits",
         ],
         "knee",
     );
-    assert_bad(&["fk", "--chain", "fixtures/README.md", "--q", "0"], "line 1, column");
+    assert_bad(
+        &["fk", "--chain", "fixtures/README.md", "--q", "0"],
+        "line 1, column",
+    );
 }
 
 #[test]
@@ -72,5 +104,8 @@ fn workspace_json_shape_and_bad_input() {
     assert_eq!(v["min"].as_array().map(|a| a.len()), Some(3));
     assert!(v["volume"].as_f64().unwrap_or(0.0) > 0.0);
     assert_bad(&["workspace", "--samples", "0"], "--samples");
-    assert_bad(&["workspace", "--robot", "fixtures/report_chain.json"], "unknown field `convention`");
+    assert_bad(
+        &["workspace", "--robot", "fixtures/report_chain.json"],
+        "unknown field `convention`",
+    );
 }

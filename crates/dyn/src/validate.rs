@@ -7,6 +7,9 @@
 //! angular momentum about the COM. The integration tests check the same identities with
 //! their own code; this module only measures them.
 
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+
 use crate::data::{Data, State};
 use crate::dynamics::compute_terms;
 use crate::energy::{angular_momentum_about_com, kinetic_energy, potential_energy};
@@ -40,17 +43,9 @@ pub struct Validation {
     pub momentum_drift: f64,
 }
 
-struct Lcg(u64);
-impl Lcg {
-    /// A small seeded stream (SplitMix64) for the sampled states.
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// Uniform in [0, 1) from the project's recipe (ChaCha8, 53 bits).
+fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn shift(q: &[f64; NQ], h: f64, dir: &[f64; NQ]) -> [f64; NQ] {
@@ -108,7 +103,7 @@ pub fn validate(
     samples: usize,
 ) -> Validation {
     let mut data = Data::new(model);
-    let mut rng = Lcg(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Validation {
         samples,
         min_pivot: f64::INFINITY,
@@ -117,12 +112,12 @@ pub fn validate(
     let tkin = |q: &[f64; NQ], v: &[f64; NQ]| energies(robot, q, v).0;
     for _ in 0..samples {
         let q: [f64; NQ] = std::array::from_fn(|i| match i {
-            0 => rng.next() - 0.5,
-            1 => 0.5 + rng.next(),
-            _ => 3.0 * (rng.next() - 0.5),
+            0 => uniform(&mut rng) - 0.5,
+            1 => 0.5 + uniform(&mut rng),
+            _ => 3.0 * (uniform(&mut rng) - 0.5),
         });
         let qd: [f64; NQ] =
-            std::array::from_fn(|i| if i < 2 { 2.0 } else { 6.0 } * (rng.next() - 0.5));
+            std::array::from_fn(|i| if i < 2 { 2.0 } else { 6.0 } * (uniform(&mut rng) - 0.5));
         let h = 1e-6;
         compute_terms(model, &mut data, &shift(&q, h, &qd), &qd);
         let dp = data.d;

@@ -85,11 +85,22 @@ fn header_f64(t: &Table, key: &str) -> Result<f64, GaitError> {
 /// Periodic spline nodes from a normalised cycle of N+1 points (0…100 %): the N first
 /// points, the first replaced by the mean of the first and last (closing the small gap
 /// between one heel strike and the next).
+/// Spline nodes of one normalised cycle (0…100 %, last point = first of the next stride).
+///
+/// A mean stride does not close exactly (0 % and 100 % differ by up to 1.5° at the knee):
+/// the mismatch d = c_end − c_0 is removed as a linear drift spread over the whole cycle,
+/// y_i = c_i + d·(½ − i/(n−1)), so both ends meet at their mean without a kink. (Moving only
+/// the first node puts the whole mismatch into one 1 % interval: q̈ spikes of ≈ 160 rad/s²
+/// at the heel strike.)
 fn nodes(cycle: &[f64]) -> Vec<f64> {
     let n = cycle.len();
-    let mut y = cycle[..n - 1].to_vec();
-    y[0] = 0.5 * (cycle[0] + cycle[n - 1]);
-    y
+    let d = cycle[n - 1] - cycle[0];
+    let last = (n - 1) as f64;
+    cycle[..n - 1]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| c + d * (0.5 - i as f64 / last))
+        .collect()
 }
 
 impl ReferenceTrajectory {

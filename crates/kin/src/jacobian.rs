@@ -19,7 +19,10 @@ pub fn geometric_jacobian(chain: &Chain, q: &[f64]) -> Result<Matrix6xX<f64>, Ki
     let n = chain.dof();
     let mut frames = vec![Pose::IDENTITY; n];
     chain.fk_all(q, &mut frames)?;
-    let pe = frames.last().map(|f| f.translation).unwrap_or_else(Vector3::zeros);
+    let pe = frames
+        .last()
+        .map(|f| f.translation)
+        .unwrap_or_else(Vector3::zeros);
     let mut jac = Matrix6xX::zeros(n);
     for i in 0..n {
         let axis_frame = match chain.convention {

@@ -10,9 +10,9 @@ const SINCOF: [f64; 6] = [
     1.589_623_015_765_465_7e-10,
     -2.505_074_776_285_780_7e-8,
     2.755_731_362_138_572_5e-6,
-    -1.984_126_982_958_953_9e-4,
+    -1.984_126_982_958_954e-4,
     8.333_333_333_322_118e-3,
-    -1.666_666_666_666_663_1e-1,
+    -1.666_666_666_666_663e-1,
 ];
 const COSCOF: [f64; 6] = [
     -1.135_853_652_138_768_2e-11,
@@ -31,7 +31,7 @@ fn horner(c: &[f64; 6], z: f64) -> f64 {
 /// (sin x, cos x).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     let k = (x * std::f64::consts::FRAC_2_PI).round();
@@ -63,7 +63,13 @@ mod tests {
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
             x += 0.000_37;
         }
-        for x in [1e3, -12345.678, 99999.0, std::f64::consts::FRAC_PI_2, std::f64::consts::PI] {
+        for x in [
+            1e3,
+            -12345.678,
+            99999.0,
+            std::f64::consts::FRAC_PI_2,
+            std::f64::consts::PI,
+        ] {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());

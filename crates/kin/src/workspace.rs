@@ -137,7 +137,8 @@ pub fn sample_workspace(chain: &Chain, cfg: &WorkspaceConfig) -> Result<Workspac
 pub fn occupied_voxels(points: &[[f64; 3]], voxel: f64) -> usize {
     // Pack the three voxel indices (offset to be non-negative, 21 bits each) into one u64.
     let inv = 1.0 / voxel;
-    let key = |v: f64| (((v * inv).floor() as i64).clamp(-(1 << 20), (1 << 20) - 1) + (1 << 20)) as u64;
+    let key =
+        |v: f64| (((v * inv).floor() as i64).clamp(-(1 << 20), (1 << 20) - 1) + (1 << 20)) as u64;
     let mut keys: Vec<u64> = points
         .par_iter()
         .map(|p| (key(p[0]) << 42) | (key(p[1]) << 21) | key(p[2]))

@@ -123,7 +123,11 @@ fn planar_two_link_closed_form_both_conventions() {
             assert_relative_eq!(t.translation.x, x, epsilon = 1e-14);
             assert_relative_eq!(t.translation.y, y, epsilon = 1e-14);
             assert_relative_eq!(t.translation.z, 0.0, epsilon = 1e-14);
-            assert_relative_eq!(t.rotation[(1, 0)].atan2(t.rotation[(0, 0)]), (q1 + q2).sin().atan2((q1 + q2).cos()), epsilon = 1e-12);
+            assert_relative_eq!(
+                t.rotation[(1, 0)].atan2(t.rotation[(0, 0)]),
+                (q1 + q2).sin().atan2((q1 + q2).cos()),
+                epsilon = 1e-12
+            );
         }
     }
 }
@@ -134,8 +138,14 @@ fn planar_two_link_closed_form_both_conventions() {
 #[test]
 fn jacobian_matches_finite_differences() {
     for (name, q) in [
-        ("report_chain.json", vec![0.1, 0.4, -0.3, 0.2, -0.9, 0.15, -0.25]),
-        ("report_chain_printed.json", vec![-0.2, 1.0, 0.5, -0.4, -1.5, 0.3, 0.6]),
+        (
+            "report_chain.json",
+            vec![0.1, 0.4, -0.3, 0.2, -0.9, 0.15, -0.25],
+        ),
+        (
+            "report_chain_printed.json",
+            vec![-0.2, 1.0, 0.5, -0.4, -1.5, 0.3, 0.6],
+        ),
         ("robot.json", vec![0.0; 0]),
     ] {
         let chain = if name == "robot.json" {
@@ -144,7 +154,11 @@ fn jacobian_matches_finite_differences() {
         } else {
             load(name)
         };
-        let q = if q.is_empty() { vec![0.3, -0.2, 0.7, 0.1, -1.2, 0.2, -0.1] } else { q };
+        let q = if q.is_empty() {
+            vec![0.3, -0.2, 0.7, 0.1, -1.2, 0.2, -0.1]
+        } else {
+            q
+        };
         let jac = geometric_jacobian(&chain, &q).expect("jacobian");
         let h = 1e-6;
         for i in 0..chain.dof() {
@@ -159,7 +173,12 @@ fn jacobian_matches_finite_differences() {
             let dr = (tp.rotation - tm.rotation) / (2.0 * h);
             let w = dr * t0.rotation.transpose();
             let omega = [w[(2, 1)], w[(0, 2)], w[(1, 0)]];
-            let scale = chain.joints.iter().map(|j| j.a.abs() + j.d.abs()).sum::<f64>().max(1.0);
+            let scale = chain
+                .joints
+                .iter()
+                .map(|j| j.a.abs() + j.d.abs())
+                .sum::<f64>()
+                .max(1.0);
             for r in 0..3 {
                 assert_relative_eq!(jac[(r, i)], dp[r], epsilon = 1e-8 * scale);
                 assert_relative_eq!(jac[(r + 3, i)], omega[r], epsilon = 1e-8);
@@ -174,11 +193,18 @@ fn bad_joint_values_are_errors() {
     let chain = load("report_chain.json");
     assert!(matches!(
         chain.fk(&[0.0; 6]),
-        Err(KinError::WrongJointCount { expected: 7, got: 6, .. })
+        Err(KinError::WrongJointCount {
+            expected: 7,
+            got: 6,
+            ..
+        })
     ));
     let mut q = [0.0; 7];
     q[2] = f64::NAN;
-    assert!(matches!(chain.fk(&q), Err(KinError::NonFinite { index: 2, .. })));
+    assert!(matches!(
+        chain.fk(&q),
+        Err(KinError::NonFinite { index: 2, .. })
+    ));
     assert!(geometric_jacobian(&chain, &[FRAC_PI_2]).is_err());
 }
 
@@ -192,10 +218,18 @@ fn expanded_fk_equals_plain_product() {
         desc.convention = conv;
         let chain = Chain::new(&desc);
         for s in 0..50 {
-            let q: Vec<f64> = (0..7).map(|i| ((s * 7 + i) as f64 * 0.7931).sin() * 3.0).collect();
+            let q: Vec<f64> = (0..7)
+                .map(|i| ((s * 7 + i) as f64 * 0.7931).sin() * 3.0)
+                .collect();
             let mut t = biped_kin::Pose::IDENTITY;
             for (jd, &qi) in desc.joints.iter().zip(&q) {
-                t = t.compose(&biped_kin::link_transform(conv, jd.a, jd.alpha_rad, jd.d, qi + jd.offset_rad));
+                t = t.compose(&biped_kin::link_transform(
+                    conv,
+                    jd.a,
+                    jd.alpha_rad,
+                    jd.d,
+                    qi + jd.offset_rad,
+                ));
             }
             let f = chain.fk_unchecked(&q);
             assert_relative_eq!(f.rotation, t.rotation, epsilon = 1e-14);

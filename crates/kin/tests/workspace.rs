@@ -72,7 +72,10 @@ fn cloud_respects_closed_form_reach() {
         assert!(r <= reach + 1e-12, "sample at {r} m beyond reach {reach} m");
         far = far.max(r);
     }
-    assert!(far > 0.85 * reach, "farthest sample {far} m, reach {reach} m");
+    assert!(
+        far > 0.85 * reach,
+        "farthest sample {far} m, reach {reach} m"
+    );
 }
 
 /// Zero samples or a non-positive voxel are configuration errors.

@@ -54,22 +54,32 @@ fn non_finite_is_rejected_with_field_name() {
     let mut r = Robot::default_robot().expect("default robot");
     r.segments.thigh.mass_kg = f64::NAN;
     let e = r.validate().expect_err("NaN rejected").to_string();
-    assert!(e.contains("segments.thigh.mass_kg") && e.contains("finite"), "{e}");
+    assert!(
+        e.contains("segments.thigh.mass_kg") && e.contains("finite"),
+        "{e}"
+    );
     let mut r = Robot::default_robot().expect("default robot");
     r.segments.foot.com_m[1] = f64::INFINITY;
     let e = r.validate().expect_err("inf rejected").to_string();
     assert!(e.contains("segments.foot.com_m[1]"), "{e}");
     // An overflowing literal is refused by the parser, with line and column.
-    let text = default_json().to_string().replace("\"mass_kg\":7.4248", "\"mass_kg\":1e999");
+    let text = default_json()
+        .to_string()
+        .replace("\"mass_kg\":7.4248", "\"mass_kg\":1e999");
     assert!(text.contains("1e999"));
-    let e = Robot::from_json_str(&text, "t.json").expect_err("overflow").to_string();
+    let e = Robot::from_json_str(&text, "t.json")
+        .expect_err("overflow")
+        .to_string();
     assert!(e.starts_with("t.json: line 1, column"), "{e}");
 }
 
 #[test]
 fn mass_must_be_positive() {
     let e = err_of(&["segments", "thigh", "mass_kg"], (-1.0).into());
-    assert!(e.contains("segments.thigh.mass_kg") && e.contains("> 0"), "{e}");
+    assert!(
+        e.contains("segments.thigh.mass_kg") && e.contains("> 0"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -100,7 +110,10 @@ fn joint_range_needs_min_below_max() {
     v["leg_chain"]["joints"][4]["min_rad"] = 0.5.into();
     v["leg_chain"]["joints"][4]["max_rad"] = 0.5.into();
     let e = load(&v).expect_err("rejected").to_string();
-    assert!(e.contains("leg_chain.joints[4] (knee)") && e.contains("min < max"), "{e}");
+    assert!(
+        e.contains("leg_chain.joints[4] (knee)") && e.contains("min < max"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -134,8 +147,18 @@ fn contact_spheres_are_checked() {
 fn empty_chain_and_duplicate_joint_names_are_rejected() {
     let mut v = default_json();
     v["leg_chain"]["joints"] = Value::Array(vec![]);
-    assert!(load(&v).expect_err("empty").to_string().contains("leg_chain.joints"));
+    assert!(
+        load(&v)
+            .expect_err("empty")
+            .to_string()
+            .contains("leg_chain.joints")
+    );
     let mut v = default_json();
     v["leg_chain"]["joints"][1]["name"] = "waist_yaw".into();
-    assert!(load(&v).expect_err("dup").to_string().contains("duplicate joint name"));
+    assert!(
+        load(&v)
+            .expect_err("dup")
+            .to_string()
+            .contains("duplicate joint name")
+    );
 }

@@ -150,3 +150,65 @@ impl Target {
         (q, qd)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use biped_contact::{ContactData, ContactModel, ContactParams, Ground, contact_forces};
+
+    /// Deepest penetration of the four spheres at (q, 0), from `biped-contact` (an
+    /// independent evaluation of the sphere depths).
+    fn deepest(model: &Model, data: &mut Data, cm: &ContactModel, q: &[f64; 9]) -> f64 {
+        kinematics(model, data, q, &[0.0; 9]);
+        let mut out = ContactData::default();
+        let mut qf = [0.0; 9];
+        contact_forces(cm, model, data, &mut out, &mut qf);
+        out.spheres
+            .iter()
+            .map(|s| s.depth_m)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    #[test]
+    fn trunk_path_keeps_the_lowest_sphere_touching_the_ground() {
+        let robot = biped_model::Robot::default_robot().expect("robot");
+        let model = Model::new(&robot).expect("model");
+        let reference = ReferenceTrajectory::default_robot().expect("reference");
+        let period = reference.stride_time_s();
+        let target = Target::new(&model, reference, 0.0).expect("target");
+        let cm = ContactModel::new(&model, ContactParams::scone_h0918m(), Ground::flat())
+            .expect("contact");
+        let mut data = Data::new(&model);
+        // At the spline's nodes the deepest sphere is exactly at the ground (depth 0); in
+        // between, the spline through a min() of four curves may miss by a little: bound
+        // 0.5 mm from a run (measured below 0.1 mm).
+        let mut worst_between: f64 = 0.0;
+        for i in 0..TOUCH_SAMPLES {
+            for frac in [0.0, 0.5] {
+                let t = period * (i as f64 + frac) / TOUCH_SAMPLES as f64;
+                let (q, _) = target.state(t);
+                let d = deepest(&model, &mut data, &cm, &q);
+                if frac == 0.0 {
+                    approx::assert_abs_diff_eq!(d, 0.0, epsilon = 1e-9);
+                } else {
+                    worst_between = worst_between.max(d.abs());
+                }
+            }
+        }
+        eprintln!("touch spline between nodes: {worst_between:.2e} m");
+        assert!(worst_between < 5e-4, "between nodes: {worst_between} m");
+        // A sink presses the feet in by exactly that much at the nodes.
+        let reference = ReferenceTrajectory::default_robot().expect("reference");
+        let sunk = Target::new(&model, reference, 0.002).expect("sunk");
+        let (q, _) = sunk.state(0.0);
+        approx::assert_abs_diff_eq!(deepest(&model, &mut data, &cm, &q), 0.002, epsilon = 1e-9);
+        assert!(
+            Target::new(
+                &model,
+                ReferenceTrajectory::default_robot().expect("r"),
+                -1.0
+            )
+            .is_err()
+        );
+    }
+}

@@ -182,7 +182,7 @@ fn supported_mode_tracks_a_slow_reference_closely() {
     // The reference played 4× slower (stride ≈ 4.9 s), measured derivative, fixed stiff
     // gains K_P = 1000, K_D = 10 on every joint (outside the swarm's box: the error of a
     // slow reference is set by gravity, ≈ 8 N·m at the hip / K_P). Bound from a run:
-    // RMS ≤ 0.5° on every joint (measured: see the printed line); a fall or a divergence
+    // RMS ≤ 0.5° on every joint (measured 0.02–0.43°, right hip the largest); a fall or a divergence
     // would fail it too.
     let mut pc = PlantConfig::report(Mode::Supported);
     pc.pd.derivative = Derivative::Measured;
@@ -204,4 +204,33 @@ fn supported_mode_tracks_a_slow_reference_closely() {
             r.to_degrees()
         );
     }
+}
+
+#[test]
+fn no_nan_reaches_the_recorded_series_even_through_a_fall() {
+    // Report mode falls at ≈ 0.85 s (trunk pitch past 60°); the series up to the fall, the
+    // CoP of unloaded feet (0, as OpenSim) and every column must be finite.
+    let plant = Plant::default_robot(Mode::Report).expect("plant");
+    let cfg = WalkConfig {
+        particles: 10,
+        ..WalkConfig::report(2.0, 5)
+    };
+    let mut rec = biped_sim::Recorder::new(&plant.target, 7);
+    let out = walk(&plant, &cfg, &mut rec).expect("walk");
+    let (t_fall, _) = out
+        .fall
+        .expect("the free trunk falls (a finding, docs/walking.md)");
+    assert!(t_fall < 2.0);
+    let table = rec.to_table("test").expect("table");
+    assert_eq!(table.len(), rec.len());
+    assert!(table.columns.len() == 65 && !rec.is_empty());
+    for c in &table.columns {
+        assert!(
+            c.values.iter().all(|v| v.is_finite()),
+            "column {} has a non-finite value",
+            c.name
+        );
+    }
+    let csv = biped_gait::csv_string(&table);
+    assert!(!csv.to_ascii_lowercase().contains("nan"));
 }
