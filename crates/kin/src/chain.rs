@@ -23,6 +23,8 @@ pub struct Joint {
     pub ca: f64,
     /// sin α.
     pub sa: f64,
+    /// α classified (0, ±π/2 or general) so that FK skips multiplications by 0 and ±1.
+    pub twist: Twist,
     /// Link offset d (chain unit).
     pub d: f64,
     /// Joint offset, rad (θ = q + offset).
@@ -31,6 +33,57 @@ pub struct Joint {
     pub min: f64,
     /// Upper limit of q, rad.
     pub max: f64,
+}
+
+/// The twist α of a joint, classified for the expanded FK product.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Twist {
+    /// α = 0.
+    Zero,
+    /// α = +π/2.
+    PlusHalfPi,
+    /// α = −π/2.
+    MinusHalfPi,
+    /// Any other α.
+    General,
+}
+
+impl Twist {
+    /// Classifies α (within 1e-12 rad of 0 or ±π/2).
+    pub fn of(alpha: f64) -> Twist {
+        let h = std::f64::consts::FRAC_PI_2;
+        if alpha.abs() < 1e-12 {
+            Twist::Zero
+        } else if (alpha - h).abs() < 1e-12 {
+            Twist::PlusHalfPi
+        } else if (alpha + h).abs() < 1e-12 {
+            Twist::MinusHalfPi
+        } else {
+            Twist::General
+        }
+    }
+
+    /// (cos α·x + sin α·y, −sin α·x + cos α·y): the two columns a rotation Rx(α) mixes.
+    #[inline(always)]
+    fn mix(self, ca: f64, sa: f64, x: &[f64; 3], y: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        match self {
+            Twist::Zero => (*x, *y),
+            Twist::PlusHalfPi => (*y, [-x[0], -x[1], -x[2]]),
+            Twist::MinusHalfPi => ([-y[0], -y[1], -y[2]], *x),
+            Twist::General => (
+                [
+                    ca * x[0] + sa * y[0],
+                    ca * x[1] + sa * y[1],
+                    ca * x[2] + sa * y[2],
+                ],
+                [
+                    -sa * x[0] + ca * y[0],
+                    -sa * x[1] + ca * y[1],
+                    -sa * x[2] + ca * y[2],
+                ],
+            ),
+        }
+    }
 }
 
 /// A joint value outside its range.
@@ -74,6 +127,7 @@ impl Chain {
                     a: j.a,
                     ca,
                     sa,
+                    twist: Twist::of(j.alpha_rad),
                     d: j.d,
                     offset: j.offset_rad,
                     min: j.min_rad,
@@ -202,29 +256,35 @@ impl Chain {
             let (st, ct) = crate::trig::sin_cos(qi + j.offset);
             match self.convention {
                 Convention::Modified => {
-                    for k in 0..3 {
-                        p[k] += j.a * r[0][k];
+                    if j.a != 0.0 {
+                        for k in 0..3 {
+                            p[k] += j.a * r[0][k];
+                        }
                     }
-                    let c1 = lin(j.ca, &r[1], j.sa, &r[2]);
-                    let c2 = lin(-j.sa, &r[1], j.ca, &r[2]);
-                    for k in 0..3 {
-                        p[k] += j.d * c2[k];
+                    let (c1, c2) = j.twist.mix(j.ca, j.sa, &r[1], &r[2]);
+                    if j.d != 0.0 {
+                        for k in 0..3 {
+                            p[k] += j.d * c2[k];
+                        }
                     }
                     let c0 = lin(ct, &r[0], st, &c1);
                     let c1 = lin(-st, &r[0], ct, &c1);
                     r = [c0, c1, c2];
                 }
                 Convention::Standard => {
-                    for k in 0..3 {
-                        p[k] += j.d * r[2][k];
+                    if j.d != 0.0 {
+                        for k in 0..3 {
+                            p[k] += j.d * r[2][k];
+                        }
                     }
                     let c0 = lin(ct, &r[0], st, &r[1]);
                     let c1 = lin(-st, &r[0], ct, &r[1]);
-                    for k in 0..3 {
-                        p[k] += j.a * c0[k];
+                    if j.a != 0.0 {
+                        for k in 0..3 {
+                            p[k] += j.a * c0[k];
+                        }
                     }
-                    let n1 = lin(j.ca, &c1, j.sa, &r[2]);
-                    let n2 = lin(-j.sa, &c1, j.ca, &r[2]);
+                    let (n1, n2) = j.twist.mix(j.ca, j.sa, &c1, &r[2]);
                     r = [c0, n1, n2];
                 }
             }

@@ -18,7 +18,7 @@ pub mod pose;
 pub mod trig;
 pub mod workspace;
 
-pub use chain::{Chain, LimitViolation};
+pub use chain::{Chain, LimitViolation, Twist};
 pub use dh::{Convention, link_transform};
 pub use error::KinError;
 pub use jacobian::geometric_jacobian;

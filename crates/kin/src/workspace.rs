@@ -134,16 +134,47 @@ pub fn sample_workspace(chain: &Chain, cfg: &WorkspaceConfig) -> Result<Workspac
 }
 
 /// Number of distinct voxels of edge `voxel` that hold at least one point.
+///
+/// A bitmap over the points' bounding grid when it has at most 2²⁸ cells (32 MiB), else a
+/// sorted list of packed voxel keys; both count exactly the same set.
 pub fn occupied_voxels(points: &[[f64; 3]], voxel: f64) -> usize {
-    // Pack the three voxel indices (offset to be non-negative, 21 bits each) into one u64.
+    if points.is_empty() {
+        return 0;
+    }
     let inv = 1.0 / voxel;
-    let key =
-        |v: f64| (((v * inv).floor() as i64).clamp(-(1 << 20), (1 << 20) - 1) + (1 << 20)) as u64;
+    let cell = |v: f64| (v * inv).floor() as i64;
+    let mut lo = [i64::MAX; 3];
+    let mut hi = [i64::MIN; 3];
+    for p in points {
+        for k in 0..3 {
+            let c = cell(p[k]);
+            lo[k] = lo[k].min(c);
+            hi[k] = hi[k].max(c);
+        }
+    }
+    let n = [hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1];
+    let cells = n[0].saturating_mul(n[1]).saturating_mul(n[2]);
+    if cells <= 1 << 28 {
+        let mut bits = vec![0u64; (cells as usize).div_ceil(64)];
+        let mut count = 0;
+        for p in points {
+            let i =
+                ((cell(p[0]) - lo[0]) * n[1] + (cell(p[1]) - lo[1])) * n[2] + (cell(p[2]) - lo[2]);
+            let (w, b) = ((i >> 6) as usize, 1u64 << (i & 63));
+            if bits[w] & b == 0 {
+                bits[w] |= b;
+                count += 1;
+            }
+        }
+        return count;
+    }
+    // Pack the three voxel indices (offset to be non-negative, 21 bits each) into one u64.
+    let key = |v: f64| (cell(v).clamp(-(1 << 20), (1 << 20) - 1) + (1 << 20)) as u64;
     let mut keys: Vec<u64> = points
-        .par_iter()
+        .iter()
         .map(|p| (key(p[0]) << 42) | (key(p[1]) << 21) | key(p[2]))
         .collect();
-    keys.par_sort_unstable();
+    keys.sort_unstable();
     keys.dedup();
     keys.len()
 }

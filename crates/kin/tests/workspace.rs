@@ -89,3 +89,25 @@ fn bad_config_is_an_error() {
     c.voxel = f64::NAN;
     assert!(sample_workspace(&chain, &c).is_err());
 }
+
+/// The bitmap count equals a brute-force count of distinct voxel triples (second method),
+/// for a coarse and a very fine voxel (the fine one takes the sorted-key path).
+#[test]
+fn voxel_count_matches_brute_force() {
+    let chain = robot_chain();
+    let ws = sample_workspace(&chain, &cfg(3000, 9)).expect("ws");
+    for voxel in [0.05, 0.013, 1e-5] {
+        let mut set = std::collections::BTreeSet::new();
+        for p in &ws.points {
+            set.insert((
+                (p[0] / voxel).floor() as i64,
+                (p[1] / voxel).floor() as i64,
+                (p[2] / voxel).floor() as i64,
+            ));
+        }
+        assert_eq!(
+            biped_kin::workspace::occupied_voxels(&ws.points, voxel),
+            set.len()
+        );
+    }
+}
