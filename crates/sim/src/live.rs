@@ -6,10 +6,11 @@
 //! at the start of that window — and the clock keeps its schedule (the window's end time),
 //! so every particle keeps its 20-step slot and the walk still spans its time.
 
+use crate::error::SimError;
 use crate::fall::{FallReason, detect_fall};
 use crate::pd::Gains;
 use crate::plant::{Divergence, Plant, SimState, Workspace};
-use crate::schedule::{Observer, Slot, WalkOutcome};
+use crate::schedule::{Observer, Slot, WalkConfig, WalkOutcome};
 use crate::stats::TrackingStats;
 
 /// Result of one live step.
@@ -44,7 +45,41 @@ pub(crate) struct Live<'a, O: Observer> {
     pub stop_on_fall: bool,
 }
 
+/// How a walk begins: with a swarm to run, or already finished (fixed gains, no swarm).
+// Built once per walk and moved once: the size difference of the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Start<'a, O: Observer> {
+    /// The swarm and the live walk, ready for the scheme's iterations.
+    Swarm(biped_pso::Swarm, Live<'a, O>),
+    /// `cfg.fixed_gains` was set: the walk ran to its end with those gains.
+    Done(WalkOutcome),
+}
+
 impl<'a, O: Observer> Live<'a, O> {
+    /// What both schemes do first: validate the configuration, build the swarm and the live
+    /// walk (starting with the swarm's initial best); with fixed gains, run the walk to its end.
+    pub fn start(
+        plant: &'a Plant,
+        cfg: &WalkConfig,
+        obs: &'a mut O,
+    ) -> Result<Start<'a, O>, SimError> {
+        cfg.validate(plant.dt())?;
+        let swarm = cfg.swarm()?;
+        let first = Gains::from_slice(swarm.best_position())?;
+        let mut live = Live::new(
+            plant,
+            obs,
+            cfg.seconds,
+            cfg.stop_on_fall,
+            cfg.fixed_gains.unwrap_or(first),
+        );
+        if let Some(g) = cfg.fixed_gains {
+            live.run_fixed(&g);
+            return Ok(Start::Done(live.finish()));
+        }
+        Ok(Start::Swarm(swarm, live))
+    }
+
     pub fn new(
         plant: &'a Plant,
         obs: &'a mut O,

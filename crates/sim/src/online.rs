@@ -10,7 +10,7 @@
 //! shorter than the PD loop's response.
 
 use crate::error::SimError;
-use crate::live::{Live, Window};
+use crate::live::{Live, Start, Window};
 use crate::pd::Gains;
 use crate::plant::Plant;
 use crate::schedule::{IterationLog, Observer, Slot, WalkConfig, WalkOutcome, steps_in};
@@ -21,20 +21,10 @@ pub fn run_online<O: Observer>(
     cfg: &WalkConfig,
     obs: &mut O,
 ) -> Result<WalkOutcome, SimError> {
-    cfg.validate(plant.dt())?;
-    let mut swarm = cfg.swarm()?;
-    let first = Gains::from_slice(swarm.best_position())?;
-    let mut live = Live::new(
-        plant,
-        obs,
-        cfg.seconds,
-        cfg.stop_on_fall,
-        cfg.fixed_gains.unwrap_or(first),
-    );
-    if let Some(g) = cfg.fixed_gains {
-        live.run_fixed(&g);
-        return Ok(live.finish());
-    }
+    let (mut swarm, mut live) = match Live::start(plant, cfg, obs)? {
+        Start::Swarm(s, l) => (s, l),
+        Start::Done(outcome) => return Ok(outcome),
+    };
     let window = steps_in(cfg.window_s, plant.dt());
     let m = cfg.particles;
     let mut costs = vec![f64::INFINITY; m];

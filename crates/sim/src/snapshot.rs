@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::error::SimError;
 use crate::fall::detect_fall;
-use crate::live::{Live, LiveStep};
+use crate::live::{Live, LiveStep, Start};
 use crate::pd::{Gains, NGAIN};
 use crate::plant::{Plant, SimState, Workspace};
 use crate::schedule::{IterationLog, Observer, Slot, WalkConfig, WalkOutcome, steps_in};
@@ -101,20 +101,10 @@ pub fn run_snapshot<O: Observer>(
     cfg: &WalkConfig,
     obs: &mut O,
 ) -> Result<WalkOutcome, SimError> {
-    cfg.validate(plant.dt())?;
-    let mut swarm = cfg.swarm()?;
-    let first = Gains::from_slice(swarm.best_position())?;
-    let mut live = Live::new(
-        plant,
-        obs,
-        cfg.seconds,
-        cfg.stop_on_fall,
-        cfg.fixed_gains.unwrap_or(first),
-    );
-    if let Some(g) = cfg.fixed_gains {
-        live.run_fixed(&g);
-        return Ok(live.finish());
-    }
+    let (mut swarm, mut live) = match Live::start(plant, cfg, obs)? {
+        Start::Swarm(s, l) => (s, l),
+        Start::Done(outcome) => return Ok(outcome),
+    };
     let window = steps_in(cfg.window_s, plant.dt());
     let advance = steps_in(cfg.advance_s, plant.dt());
     let m = cfg.particles;
