@@ -17,6 +17,17 @@ fn benches(c: &mut Criterion) {
     c.bench_function("fk_end_position_7dof", |b| {
         b.iter(|| chain.end_position_unchecked(black_box(&q)))
     });
+    // Varying joint values (as in workspace sampling): 1024 pseudo-random poses in turn.
+    let qs: Vec<[f64; 7]> = (0..1024)
+        .map(|i| std::array::from_fn(|j| ((i * 7 + j) as f64 * 0.618_034).fract() * 6.0 - 3.0))
+        .collect();
+    let mut i = 0usize;
+    c.bench_function("fk_end_position_7dof_varying_q", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            chain.end_position_unchecked(black_box(&qs[i]))
+        })
+    });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()

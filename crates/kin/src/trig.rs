@@ -39,12 +39,12 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let z = r * r;
     let s = r + r * z * horner(&SINCOF, z);
     let c = 1.0 - 0.5 * z + z * z * horner(&COSCOF, z);
-    match (k as i64).rem_euclid(4) {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Quadrant k mod 4 without a data-dependent branch (random joint angles in the workspace
+    // sampling would mispredict a `match`): sin x = [s, c, −s, −c][k mod 4] and
+    // cos x = the next entry.
+    let q = (k as i64 & 3) as usize;
+    let table = [s, c, -s, -c];
+    (table[q], table[(q + 1) & 3])
 }
 
 #[cfg(test)]
