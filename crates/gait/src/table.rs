@@ -242,20 +242,36 @@ impl Table {
     }
 }
 
+/// Where `x` falls among the first `n` (increasing) samples `xs`.
+enum Bracket {
+    /// No samples.
+    Empty,
+    /// Outside the range: clamp to sample k (the first or the last).
+    Clamped(usize),
+    /// Inside the interval [xs[i], xs[i + 1]].
+    Inside(usize),
+}
+
+fn bracket(xs: &[f64], n: usize, x: f64) -> Bracket {
+    if n == 0 {
+        Bracket::Empty
+    } else if x <= xs[0] {
+        Bracket::Clamped(0)
+    } else if x >= xs[n - 1] {
+        Bracket::Clamped(n - 1)
+    } else {
+        Bracket::Inside(xs[..n].partition_point(|&v| v <= x).saturating_sub(1))
+    }
+}
+
 /// Linear interpolation of `(xs, ys)` at `x`, clamped to the end values outside the range.
 /// `xs` must be increasing and of the same length as `ys` (non-empty).
 pub fn interpolate_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len().min(ys.len());
-    if n == 0 {
-        return f64::NAN;
-    }
-    if x <= xs[0] {
-        return ys[0];
-    }
-    if x >= xs[n - 1] {
-        return ys[n - 1];
-    }
-    let i = xs[..n].partition_point(|&v| v <= x).saturating_sub(1);
+    let i = match bracket(xs, xs.len().min(ys.len()), x) {
+        Bracket::Empty => return f64::NAN,
+        Bracket::Clamped(k) => return ys[k],
+        Bracket::Inside(i) => i,
+    };
     let (x0, x1) = (xs[i], xs[i + 1]);
     let u = (x - x0) / (x1 - x0);
     ys[i] + u * (ys[i + 1] - ys[i])
@@ -265,17 +281,11 @@ pub fn interpolate_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// C¹, exact for cubics when the slopes are exact (used to resample filtered data whose
 /// derivatives are known, so resampled curves carry no kinks at the original samples).
 pub fn interpolate_hermite(xs: &[f64], ys: &[f64], dys: &[f64], x: f64) -> f64 {
-    let n = xs.len().min(ys.len()).min(dys.len());
-    if n == 0 {
-        return f64::NAN;
-    }
-    if x <= xs[0] {
-        return ys[0];
-    }
-    if x >= xs[n - 1] {
-        return ys[n - 1];
-    }
-    let i = xs[..n].partition_point(|&v| v <= x).saturating_sub(1);
+    let i = match bracket(xs, xs.len().min(ys.len()).min(dys.len()), x) {
+        Bracket::Empty => return f64::NAN,
+        Bracket::Clamped(k) => return ys[k],
+        Bracket::Inside(i) => i,
+    };
     let h = xs[i + 1] - xs[i];
     let u = (x - xs[i]) / h;
     let (u2, u3) = (u * u, u * u * u);
