@@ -28,3 +28,11 @@ fk:
 # Monte Carlo workspace of the default robot
 workspace:
     cargo xtask workspace --samples 30000 --seed 1 --out target/workspace --json
+
+# The free robot walks on its own (issue 10): 10 s with figures, push test
+walk-balanced:
+    cargo xtask walk --mode balanced --seconds 10 --push-test --out target/walk-balanced --json
+
+# Robustness table of the free walk (docs/walking.md)
+walk-robustness:
+    cargo xtask walk --mode balanced --seconds 10 --robustness

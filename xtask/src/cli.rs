@@ -35,6 +35,9 @@ pub fn report_error(e: &anyhow::Error) -> ExitCode {
         }
         line.push_str(&c.to_string());
     }
+    // One line whatever the messages hold (a key or value quoted from a file may carry a
+    // line break).
+    let line = line.replace('\r', "\\r").replace('\n', "\\n");
     eprintln!("error: {line}");
     if is_bad {
         ExitCode::from(2)
@@ -93,22 +96,62 @@ pub fn ensure_dir(dir: &Path) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
 }
 
-/// Writes pretty JSON to `path`.
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory
+/// (`.<name>.tmp-<pid>-<n>`), flushed to disk, then renamed over `path` (rename within one
+/// file system is atomic on POSIX and Windows), so a killed run leaves either the old file
+/// or the complete new one, never a half-written file that looks complete.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write as _;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path
+        .file_name()
+        .ok_or_else(|| anyhow::anyhow!("cannot write {}: not a file path", path.display()))?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}-{n}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let written = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(anyhow::anyhow!("cannot write {}: {e}", path.display()));
+    }
+    Ok(())
+}
+
+/// Writes pretty JSON to `path` (atomically, [`write_atomic`]).
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     let text = serde_json::to_string_pretty(value)?;
-    std::fs::write(path, text + "\n")
-        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
+    write_atomic(path, (text + "\n").as_bytes())
 }
 
-/// Writes a text file.
+/// Writes a text file (atomically, [`write_atomic`]).
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
+    write_atomic(path, text.as_bytes())
 }
 
-/// Prints JSON to stdout.
+/// Prints JSON to stdout; a closed pipe (`… --json | head`) ends the output quietly.
 pub fn print_json(value: &serde_json::Value) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
-    Ok(())
+    use std::io::Write as _;
+    let text = serde_json::to_string_pretty(value)?;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::anyhow!("cannot write to stdout: {e}"))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// A progress bar on a terminal; hidden when stderr is piped (CI stays clean).

@@ -185,11 +185,14 @@ pub fn run(args: &Args) -> Result<()> {
     fig_4_2(&ik, args.cutoff_hz, &args.out, "gait_angles_velocities")?;
     let c = cycles(&ik, &a)?;
     if !c.is_empty() {
-        cli::write_text(&args.out.join("gait_cycles.csv"), &cycles_csv(&c))?;
+        cli::write_atomic(&args.out.join("gait_cycles.csv"), cycles_csv(&c).as_bytes())?;
         cycles_figure(&c, &args.out, "gait_cycles")?;
     }
     let js = summary_json(&a);
-    cli::write_json(&args.out.join("gait.json"), &js)?;
+    cli::write_atomic(
+        &args.out.join("gait.json"),
+        (serde_json::to_string_pretty(&js)? + "\n").as_bytes(),
+    )?;
     if args.json {
         cli::print_json(&js)?;
     } else {

@@ -5,17 +5,23 @@
 //! its rows, figures and JSON to [`report::Report`]. `reproduce` runs them all in the
 //! report's order. Bad input exits with code 2 and one clear line; other failures exit 1.
 
+#![recursion_limit = "256"]
+
 mod cli;
 mod dynamics;
 mod fk;
+mod fuzz;
 mod gait;
 mod make_fixtures;
+mod mjcf;
 mod plot;
 mod pso_bench;
 mod report;
 mod reproduce;
 mod sizing;
 mod walk;
+mod walk_balanced;
+mod walk_balanced_figures;
 mod walk_figures;
 mod workspace;
 
@@ -44,6 +50,8 @@ enum Cmd {
     Dyn(dynamics::Args),
     /// Export the planar 9-DOF model as URDF (docs/model.md).
     ExportUrdf(dynamics::UrdfArgs),
+    /// Export the planar model as MuJoCo MJCF with contacts, floor and motors (docs/mujoco.md).
+    ExportMjcf(mjcf::Args),
     /// Gait events, stance/stride statistics, cycles and Fig. 4.2 plots of an OpenSim IK file.
     Gait(gait::Args),
     /// One PSO run on a benchmark function (report §4.1, eq. 4.2-4.3, Table 4.1 presets).
@@ -52,6 +60,8 @@ enum Cmd {
     MakeFixtures(make_fixtures::Args),
     /// Motor sizing by inverse dynamics of gait data (report §1.3-1.4), checked against OpenSim.
     Sizing(sizing::Args),
+    /// Fuzz every parser and command path with mutated real inputs (issue 13).
+    Fuzz(fuzz::Args),
     /// Walking simulation: PD tracking with online PSO gains (report §4.1, §4.3), report or supported mode.
     Walk(walk::Args),
 }
@@ -72,11 +82,13 @@ fn main() -> ExitCode {
         Cmd::Workspace(a) => workspace::run(&a),
         Cmd::Dyn(a) => dynamics::run(&a),
         Cmd::ExportUrdf(a) => dynamics::run_export_urdf(&a),
+        Cmd::ExportMjcf(a) => mjcf::run(&a),
         Cmd::Gait(a) => gait::run(&a),
         Cmd::PsoBench(a) => pso_bench::run(&a),
         Cmd::MakeFixtures(a) => make_fixtures::run(&a),
         Cmd::Sizing(a) => sizing::run(&a),
         Cmd::Walk(a) => walk::run(&a),
+        Cmd::Fuzz(a) => fuzz::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

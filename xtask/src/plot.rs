@@ -203,12 +203,12 @@ fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
     if x0 > x1 {
         return ((0.0, 1.0), (0.0, 1.0));
     }
+    // Bounded and with a span relative to the values: plotters' key-point search loops
+    // (practically) forever on a span that is absurd for its magnitude (issue 13).
     let pad = |a: f64, b: f64| {
-        let span = if b - a > 1e-12 {
-            b - a
-        } else {
-            a.abs().max(1.0)
-        };
+        let (a, b) = (a.clamp(-1e12, 1e12), b.clamp(-1e12, 1e12));
+        let scale = a.abs().max(b.abs()).max(1.0);
+        let span = if b - a > 1e-9 * scale { b - a } else { scale };
         (a - 0.05 * span, b + 0.05 * span)
     };
     let (mut xr, mut yr) = (pad(x0, x1), pad(y0, y1));

@@ -1,23 +1,27 @@
-//! `cargo xtask pso-bench`: one PSO run on a benchmark function (report §4.1's optimiser,
-//! eq. 4.2–4.3), printed or as JSON `{"best_cost", "best_x", "evaluations", "history"}`;
-//! and its `reproduce` section: the report's Table 4.1 settings beside ours, convergence of
-//! the report's preset against standard presets on the 12-D sphere and Rastrigin (best
-//! cost per iteration, median over seeds with the min–max band, log scale), the table of
-//! final costs, and a stand-in for Fig. 4.4 (every particle's left-hip K_P over the
-//! iterations) that shows what the report's constants do (errata 6 and 8).
+//! `cargo xtask pso-bench`: the particle swarm of report §4.1 (eq. 4.2–4.3) on a
+//! benchmark function. One run, printed or as JSON `{"settings", "best_cost", "best_x",
+//! "evaluations", "restarts", "boundary_hits", "history"}`; many seeds (`--seeds A..B`:
+//! median and quartiles); or the docs table (`--table`, module `table`). Settings: preset
+//! (`--variant`), topology, boundary and velocity rules, inertia schedule, restart
+//! (module `settings`). Its `reproduce` section lives in module `section`, the pyswarms
+//! comparison in `pyswarms_cmp`.
+
+mod pyswarms_cmp;
+mod section;
+mod settings;
+mod table;
 
 use anyhow::Result;
-use biped_pso::{
-    Bounds, Config, Outcome, Swarm, TestFunction, UpdateForm, Variant, minimize, run as run_swarm,
-};
+use biped_pso::{Outcome, minimize};
+use clap::Parser;
 use serde_json::{Value, json};
 
 use crate::cli::{self, bad};
-use crate::plot::{Figure, Panel, Series};
-use crate::report::Report;
+
+pub use section::reproduce;
 
 /// Flags of `cargo xtask pso-bench`.
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct Args {
     /// Test function: sphere, rosenbrock, rastrigin, ackley, himmelblau, styblinski-tang.
     #[arg(long, default_value = "sphere")]
@@ -34,7 +38,7 @@ pub struct Args {
     /// Seed of the ChaCha8 stream.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Preset: report, kennedy-eberhart, shi-eberhart, constriction, spso2011.
+    /// Preset: report, kennedy-eberhart, shi-eberhart, constriction, spso2011, pyswarms, periodic-restart.
     #[arg(long, default_value = "constriction")]
     pub variant: String,
     /// Search interval LO,HI in every dimension (default: the function's usual box).
@@ -44,72 +48,100 @@ pub struct Args {
     /// Default: the variant's (printed for `report`).
     #[arg(long)]
     pub update: Option<String>,
+    /// Neighbourhood: star, ring[:K] (K = 2), von-neumann, random[:K] (SPSO-2011, K = 3).
+    /// Default: the variant's (star).
+    #[arg(long)]
+    pub topology: Option<String>,
+    /// Boundary rule: nearest (clip), reflective, periodic, shrink, random, intermediate,
+    /// clip-reset-velocity. Default: the variant's.
+    #[arg(long)]
+    pub boundary: Option<String>,
+    /// Velocity rule for coordinates that left the box: unmodified, zero, invert[:Z], adjust.
+    /// Default: the boundary rule's own.
+    #[arg(long)]
+    pub velocity_handler: Option<String>,
+    /// Initial velocities: zero, uniform:F, towards-bounds, absolute:LO:HI. Default: the
+    /// variant's.
+    #[arg(long)]
+    pub velocity_init: Option<String>,
+    /// Inertia: linear:START:END (Shi-Eberhart 1998, e.g. linear:0.9:0.4) or a constant W.
+    #[arg(long)]
+    pub inertia: Option<String>,
+    /// Re-seed the worst half of the swarm after N iterations without improvement
+    /// (N:FRACTION for another share).
+    #[arg(long)]
+    pub restart: Option<String>,
+    /// Run many seeds, A..B (half-open), and print median and quartiles of the final cost.
+    #[arg(long)]
+    pub seeds: Option<String>,
+    /// Print the docs table (every combination on the four functions; seeds 0..20 unless
+    /// --seeds; 10-D, 40 particles, 1000 iterations unless --dim, --particles, --iters).
+    #[arg(long)]
+    pub table: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
 }
 
+/// The flags alone, for parsing a flag string (`table` rows, tests of the settings).
+#[derive(Parser, Debug)]
+#[command(name = "pso-bench")]
+struct Standalone {
+    #[command(flatten)]
+    args: Args,
+}
+
+/// Parses a `pso-bench` flag string such as `"--variant pyswarms --topology ring:2"`.
+pub fn parse_flags(flags: &str) -> Result<Args> {
+    Standalone::try_parse_from(std::iter::once("pso-bench").chain(flags.split_whitespace()))
+        .map(|s| s.args)
+        .map_err(|e| {
+            bad(format!(
+                "pso-bench flags {flags:?}: {}",
+                e.to_string().lines().next().unwrap_or("")
+            ))
+        })
+}
+
 /// Runs `cargo xtask pso-bench`.
 pub fn run(args: &Args) -> Result<()> {
-    let f: TestFunction = args.function.parse().map_err(bad)?;
-    let variant: Variant = args.variant.parse().map_err(bad)?;
-    let dim = args
-        .dim
-        .unwrap_or(if f == TestFunction::Himmelblau { 2 } else { 12 });
-    f.check_dim(dim).map_err(bad)?;
-    let bounds = match &args.bounds {
-        None => f.bounds(dim).map_err(bad)?,
-        Some(text) => {
-            let v = cli::parse_list(text, "--bounds")?;
-            if v.len() != 2 {
-                return Err(bad(format!(
-                    "--bounds: expected two numbers LO,HI, got {} ({text:?})",
-                    v.len()
-                )));
-            }
-            Bounds::uniform(dim, v[0], v[1]).map_err(|e| bad(format!("--bounds: {e}")))?
-        }
-    };
-    let mut cfg = variant.config().with_seed(args.seed);
-    if let Some(m) = args.particles {
-        cfg.particles = m;
+    let seeds = args
+        .seeds
+        .as_deref()
+        .map(settings::parse_seeds)
+        .transpose()?;
+    if args.table {
+        return table::run_table(args, seeds.unwrap_or(0..20));
     }
-    if let Some(n) = args.iters {
-        cfg.max_iters = n;
+    if let Some(seeds) = seeds {
+        return table::run_seeds(args, seeds);
     }
-    if let Some(u) = &args.update {
-        cfg.update = match u.as_str() {
-            "printed" => UpdateForm::Printed,
-            "standard" => UpdateForm::Standard,
-            other => {
-                return Err(bad(format!(
-                    "--update: unknown form {other:?}; expected printed or standard"
-                )));
-            }
-        };
-    }
-    cfg.validate().map_err(bad)?;
-    let update = cfg.update;
-    let out = minimize(|x| f.eval(x), bounds, cfg).map_err(bad)?;
+    let setup = settings::build(args)?;
+    let (f, dim) = (setup.function, setup.dim);
+    let update = setup.config.update;
+    let out = minimize(|x| f.eval(x), setup.bounds.clone(), setup.config.clone()).map_err(bad)?;
     if args.json {
-        return cli::print_json(&to_json(&out));
+        let mut v = to_json(&out);
+        v["settings"] = settings::settings_json(&setup);
+        return cli::print_json(&v);
     }
     let opt = f.optimum(dim).map_err(bad)?;
     println!(
         "{} {dim}-D, variant {} ({})",
         f.name(),
-        variant.name(),
-        variant.source()
+        setup.variant.name(),
+        setup.variant.source()
     );
     println!("  update form: {}", update.describe());
+    println!("  settings: {}", settings::describe(&setup));
     println!(
         "  best cost {:.6e} (known optimum {:.6e}) after {} iterations, {} evaluations ({})",
         out.best_cost, opt.cost, out.iterations, out.evaluations, out.stop_reason
     );
     println!("  best x: {:?}", out.best_x);
     println!(
-        "  non-finite costs: {}, coordinates confined at the bounds: {}",
-        out.nonfinite_costs, out.boundary_hits
+        "  non-finite costs: {}, coordinates confined at the bounds: {}, restarts: {}",
+        out.nonfinite_costs, out.boundary_hits, out.restarts
     );
     Ok(())
 }
@@ -132,285 +164,8 @@ fn to_json(out: &Outcome) -> Value {
         "best_cost": cli::num(out.best_cost),
         "best_x": out.best_x.iter().map(|&x| cli::num(x)).collect::<Vec<_>>(),
         "evaluations": out.evaluations,
+        "restarts": out.restarts,
+        "boundary_hits": out.boundary_hits,
         "history": history,
     })
-}
-
-/// Variants compared in the report section: the report's, the report's constants with a
-/// velocity limit, and two standard presets.
-const COMPARED: [Variant; 4] = [
-    Variant::Report,
-    Variant::KennedyEberhart,
-    Variant::Constriction,
-    Variant::Spso2011,
-];
-
-/// Median, min and max of a sample.
-fn stats(v: &[f64]) -> (f64, f64, f64) {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let n = s.len();
-    let med = if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        0.5 * (s[n / 2 - 1] + s[n / 2])
-    };
-    (med, s[0], s[n - 1])
-}
-
-/// Best-cost histories of `seeds` runs: `out[seed][iteration]`.
-fn histories(v: Variant, f: TestFunction, m: usize, n: usize, seeds: u64) -> Result<Vec<Vec<f64>>> {
-    let bounds = f.bounds(12)?;
-    (0..seeds)
-        .map(|s| {
-            let cfg = v.config().with_particles(m).with_max_iters(n).with_seed(s);
-            Ok(minimize(|x| f.eval(x), bounds.clone(), cfg)?
-                .history
-                .best_costs())
-        })
-        .collect()
-}
-
-/// Adds the section "PSO (report §4.1, Table 4.1)".
-pub fn reproduce(rep: &mut Report) -> Result<()> {
-    let m = rep.number("pso.particles")?.f64()? as usize;
-    let n_report = rep.number("pso.iterations")?.f64()? as usize;
-    let (n, seeds) = if rep.quick { (150, 3) } else { (500, 10) };
-    let functions = [TestFunction::Sphere, TestFunction::Rastrigin];
-    let mut panels = Vec::new();
-    let mut table = Vec::new();
-    let mut summary = serde_json::Map::new();
-    for f in functions {
-        let mut series = Vec::new();
-        let mut per_fn = serde_json::Map::new();
-        for (ci, v) in COMPARED.into_iter().enumerate() {
-            let h = histories(v, f, m, n, seeds)?;
-            let mut med = Vec::with_capacity(n);
-            let mut band = Vec::with_capacity(n);
-            for k in 0..n {
-                let col: Vec<f64> = h.iter().map(|r| r[k]).collect();
-                let (md, lo, hi) = stats(&col);
-                med.push((k as f64 + 1.0, md));
-                band.push((k as f64 + 1.0, lo, hi));
-            }
-            let at = |k: usize| stats(&h.iter().map(|r| r[k - 1]).collect::<Vec<_>>());
-            let (fin, fin_lo, fin_hi) = at(n);
-            let (r50, _, _) = at(n_report.min(n));
-            series.push(Series::line(v.name(), med, ci).with_band(band));
-            table.push((f, v, fin, fin_lo, fin_hi, r50));
-            per_fn.insert(
-                v.name().into(),
-                json!({
-                    "median_final": cli::num(fin), "min_final": cli::num(fin_lo),
-                    "max_final": cli::num(fin_hi), "median_at_report_budget": cli::num(r50),
-                    "seeds": seeds, "particles": m, "iterations": n,
-                }),
-            );
-        }
-        summary.insert(f.name().into(), Value::Object(per_fn));
-        panels.push(Panel {
-            title: format!(
-                "{} 12-D, m = {m}, median of {seeds} seeds (band: min-max)",
-                f.name()
-            ),
-            x_label: "iteration".into(),
-            y_label: "best cost".into(),
-            log_y: true,
-            series,
-            ..Panel::default()
-        });
-    }
-    Figure::grid(panels, 2).save(&rep.out, "pso_convergence")?;
-    let (fig44, clustering) = fig_4_4_standin(rep, m, n_report)?;
-    let k3 = (3.0 / rep.number("pso.iteration_s")?.f64()?).round() as usize;
-
-    let cells: Vec<(String, String)> = [
-        "pso.dim",
-        "pso.particles",
-        "pso.iterations",
-        "pso.w",
-        "pso.c1",
-        "pso.c2",
-    ]
-    .iter()
-    .map(|id| (id.to_string(), rep.cell(id)))
-    .collect();
-    let (gmin, gmax) = (rep.cell("pso.gain_min"), rep.cell("pso.gain_max"));
-    let s = rep.section("PSO (report §4.1, Table 4.1)");
-    s.text(format!(
-        "The report tunes its 12 PD gains with a global-best PSO (eq. 4.2, and eq. 4.3 *as \
-         printed*: x(k+1) = x(k) + v(k), erratum 6) with w = 1, c1 = c2 = 2, positions \
-         clipped to the gain box and no velocity limit. Our `report` preset is exactly that; \
-         `kennedy-eberhart` adds a velocity limit of 0.2 of the range (standard update); \
-         `constriction` (Clerc–Kennedy 2002) and `spso2011` (SPSO-2011 constants) are the \
-         standard convergent sets. All runs: m = {m} particles, {n} iterations (the report's \
-         budget is {n_report}), seeds 0–{}, 12-D sphere and Rastrigin on ±5.12.",
-        seeds - 1
-    ));
-    let sphere_median = |v: Variant| {
-        table
-            .iter()
-            .find(|r| r.0 == TestFunction::Sphere && r.1 == v)
-            .map_or(f64::NAN, |r| r.2)
-    };
-    s.text(format!(
-        "**Erratum 8 confirmed**: on the 12-D sphere the report's preset stalls within a few \
-         iterations (median best {:.2e} after {n} iterations) with most coordinates pinned on \
-         the box faces; the velocity limit alone (kennedy-eberhart) reaches {:.2e}; \
-         constriction {:.2e} and SPSO-2011 {:.2e}. The printed update form is unstable for \
-         every usual parameter set (its one-particle recurrence has |λ|² = w + φ̄ > 1; \
-         `crates/pso/tests/report_variant.rs`), so what the report's Fig. 4.4 shows — nearly \
-         all particles settled on the global best after 3 s — cannot come from the algorithm \
-         as printed: it needs something the report does not describe (a velocity limit, \
-         constriction, a decreasing inertia, or the standard update). See docs/pso.md.",
-        sphere_median(Variant::Report),
-        sphere_median(Variant::KennedyEberhart),
-        sphere_median(Variant::Constriction),
-        sphere_median(Variant::Spso2011),
-    ));
-    for (id, cell) in &cells {
-        let ours = match id.as_str() {
-            "pso.dim" => "12 (test functions); 12 gains in the walking run".to_string(),
-            "pso.particles" => format!("{m}"),
-            "pso.iterations" => format!("{n_report} (report preset), {n} in the comparison"),
-            "pso.w" => "1 (report), 0.7298 (constriction), 0.7213 (spso2011)".into(),
-            _ => "2 (report), 1.49618 (constriction), 1.1931 (spso2011)".into(),
-        };
-        s.row(
-            id.as_str(),
-            cell.as_str(),
-            ours,
-            "preset `report` = Table 4.1",
-        );
-    }
-    s.row(
-        "gain box",
-        format!("[{gmin}, {gmax}]"),
-        "[0, 120] in the walking run; ±5.12 here",
-        "positions clipped (report); reflect and clip + v ← −0.5 v also offered",
-    );
-    s.row(
-        "position update (eq. 4.3)",
-        "x ← x + v(k) as printed",
-        "printed (report preset) and standard (all others)",
-        "erratum 6: selectable, and every result says which ran",
-    );
-    s.row(
-        "velocity limit",
-        "none stated",
-        "none (report), 0.2·range (kennedy-eberhart)",
-        "erratum 8",
-    );
-    for (f, v, fin, lo, hi, r50) in &table {
-        s.row(
-            format!("{} 12-D, {}: best cost", f.name(), v.name()),
-            "—",
-            format!("{fin:.3e} median [{lo:.2e}, {hi:.2e}] at {n}; {r50:.3e} at {n_report}"),
-            format!("{seeds} seeds, m = {m}"),
-        );
-    }
-    for c in &clustering {
-        s.row(
-            format!("Fig. 4.4 stand-in, {}: particles within 5 % of the range of the global best (gain 4)", c.variant.name()),
-            "nearly all after 3 s",
-            format!(
-                "{:.0} % at iteration {k3} (3 s), {:.0} % at {n_report}; {:.0} % of all coordinates on a bound at the end",
-                100.0 * c.near_at_3s, 100.0 * c.near_at_end, 100.0 * c.pinned
-            ),
-            "quadratic stand-in cost on [0, 120]^12, seed 0 (not the walking loss)",
-        );
-    }
-    s.figure(
-        "Best cost against iteration (log scale): report preset vs velocity-limited and standard presets",
-        "pso_convergence",
-    );
-    s.figure(&fig44, "pso_fig44_standin");
-    rep.summary("pso", Value::Object(summary));
-    Ok(())
-}
-
-/// How tightly the swarm gathers around its global best (stand-in for Fig. 4.4).
-struct Clustering {
-    variant: Variant,
-    /// Share of particles within 5 % of the range of the global best in gain 4, after 3 s
-    /// of the report's online scheme (15 iterations of 0.2 s).
-    near_at_3s: f64,
-    /// The same after the last iteration.
-    near_at_end: f64,
-    /// Share of all coordinates exactly on a bound after the last iteration.
-    pinned: f64,
-}
-
-/// Stand-in for the report's Fig. 4.4: coordinate 4 (left-hip K_P in the report's gain
-/// order) of every particle per iteration, on the gain box [0, 120]¹² with a quadratic
-/// cost centred at 40 (not the walking loss), for the report preset and constriction.
-fn fig_4_4_standin(rep: &Report, m: usize, n: usize) -> Result<(String, Vec<Clustering>)> {
-    let k3 = ((3.0 / rep.number("pso.iteration_s")?.f64()?).round() as usize).clamp(1, n);
-    let bounds = Bounds::uniform(12, 0.0, 120.0)?;
-    let cost = |x: &[f64]| x.iter().map(|g| (g - 40.0).powi(2)).sum::<f64>();
-    let mut panels = Vec::new();
-    let mut clustering = Vec::new();
-    for v in [Variant::Report, Variant::Constriction] {
-        let cfg = Config {
-            record_positions: true,
-            ..v.config().with_particles(m).with_max_iters(n).with_seed(0)
-        };
-        let mut swarm = Swarm::new(bounds.clone(), cfg)?;
-        let out = run_swarm(&mut swarm, cost)?;
-        let coord = out
-            .history
-            .coordinate(3)
-            .ok_or_else(|| anyhow::anyhow!("positions were not recorded"))?;
-        let near = |k: usize| {
-            let g = out.history.records[k - 1].best_x[3];
-            coord[k - 1]
-                .iter()
-                .filter(|&&x| (x - g).abs() <= 6.0)
-                .count() as f64
-                / m as f64
-        };
-        let last = swarm.ask();
-        let pinned = last
-            .as_flat()
-            .iter()
-            .filter(|&&x| x == 0.0 || x == 120.0)
-            .count() as f64
-            / last.as_flat().len() as f64;
-        clustering.push(Clustering {
-            variant: v,
-            near_at_3s: near(k3),
-            near_at_end: near(coord.len()),
-            pinned,
-        });
-        let pts: Vec<(f64, f64)> = coord
-            .iter()
-            .enumerate()
-            .flat_map(|(k, xs)| xs.iter().map(move |&x| (k as f64 + 1.0, x)))
-            .collect();
-        let best: Vec<(f64, f64)> = out
-            .history
-            .records
-            .iter()
-            .map(|r| (r.iteration as f64 + 1.0, r.best_x[3]))
-            .collect();
-        panels.push(Panel {
-            title: format!(
-                "{}: all {m} particles, coordinate 4 (left-hip K_P)",
-                v.name()
-            ),
-            x_label: "iteration".into(),
-            y_label: "gain".into(),
-            series: vec![
-                Series::points("particles", pts, 0, 1),
-                Series::line("global best", best, 1),
-            ],
-            ..Panel::default()
-        });
-    }
-    Figure::grid(panels, 2).save(&rep.out, "pso_fig44_standin")?;
-    let caption = format!(
-        "Stand-in for Fig. 4.4: every particle's 4th gain over {n} iterations on [0, 120]^12 \
-         with a quadratic cost centred at 40 (not the walking loss)"
-    );
-    Ok((caption, clustering))
 }

@@ -19,13 +19,17 @@ pub struct Args {
     /// Smaller budgets (for a quick look and for tests); said in the report.
     #[arg(long)]
     pub quick: bool,
+    /// A robot motion file for the third column of the sizing table (as `sizing --motion`).
+    #[arg(long)]
+    pub motion: Option<PathBuf>,
 }
 
 /// Runs all scenarios and writes the report.
 pub fn run(args: &Args) -> Result<()> {
     let mut rep = Report::new(&args.out, args.quick)?;
+    crate::sizing::set_reproduce_motion(args.motion.clone());
     type Scenario = fn(&mut Report) -> Result<()>;
-    let scenarios: [(&str, Scenario); 7] = [
+    let scenarios: [(&str, Scenario); 8] = [
         ("FK example", crate::fk::reproduce),
         ("workspace", crate::workspace::reproduce),
         ("gait", crate::gait::reproduce),
@@ -33,6 +37,7 @@ pub fn run(args: &Args) -> Result<()> {
         ("sizing", crate::sizing::reproduce),
         ("PSO", crate::pso_bench::reproduce),
         ("walking", crate::walk::reproduce),
+        ("free walking", crate::walk_balanced::reproduce),
     ];
     let pb = cli::progress(scenarios.len() as u64, "reproduce");
     for (name, scenario) in scenarios {
@@ -41,6 +46,8 @@ pub fn run(args: &Args) -> Result<()> {
         pb.inc(1);
     }
     pb.finish_and_clear();
+    // The default robot as MuJoCo MJCF and URDF (docs/mujoco.md).
+    crate::mjcf::write_default_models(&args.out)?;
     rep.appendix_numbers();
     rep.write()?;
     eprintln!("report written to {}", args.out.join("report.md").display());

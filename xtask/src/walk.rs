@@ -44,7 +44,7 @@ pub struct Args {
     #[arg(long, default_value = "fd")]
     pub derivative: String,
     /// Simulated time, s (report: 10).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     pub seconds: f64,
     /// Seed of the swarm.
     #[arg(long, default_value_t = 1)]
@@ -64,10 +64,45 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// Robot description (balanced mode; default: the embedded robot).
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// Balanced mode: re-tune the balance parameters with the swarm first.
+    #[arg(long)]
+    pub tune: bool,
+    /// Balanced mode: tuned parameters file (default fixtures/walk/balanced.json).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Balanced mode: ground, `rubber` (Shore-A 80 sole, default) or `scone` (E = 2e6).
+    #[arg(long, default_value = "rubber")]
+    pub ground: String,
+    /// Balanced mode: ground slope, degrees (+ uphill).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub slope_deg: f64,
+    /// Balanced mode: joint-angle sensor noise, degrees RMS.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub noise_deg: f64,
+    /// Balanced mode: torque limit per joint, N·m (one value or six).
+    #[arg(long, default_value = "100")]
+    pub torque_limit_nm: String,
+    /// Balanced mode: find the largest survived 0.1 s pushes at mid-stance, both ways.
+    #[arg(long)]
+    pub push_test: bool,
+    /// Balanced mode: run the robustness cases and print their table.
+    #[arg(long)]
+    pub robustness: bool,
+    /// Balanced mode: motor (fixtures/motors.json) the walk's torques and speeds are checked
+    /// against (default: the one `sizing` chooses for the default robot).
+    #[arg(long, default_value = crate::walk_balanced::DEFAULT_MOTOR)]
+    pub motor: String,
+    /// Balanced mode: compare the swarm presets on the walking tuning cost over this many
+    /// seeds (reduced budget; the docs/pso.md table) and print the table.
+    #[arg(long)]
+    pub pso_study: Option<u64>,
 }
 
 impl Args {
-    fn defaults(mode: &str, pso: &str, seconds: f64) -> Self {
+    pub(crate) fn defaults(mode: &str, pso: &str, seconds: f64) -> Self {
         Args {
             mode: mode.into(),
             pso: pso.into(),
@@ -80,6 +115,17 @@ impl Args {
             record_every: 10,
             out: None,
             json: false,
+            robot: None,
+            tune: false,
+            params: None,
+            ground: "rubber".into(),
+            slope_deg: 0.0,
+            noise_deg: 0.0,
+            torque_limit_nm: "100".into(),
+            push_test: false,
+            robustness: false,
+            motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
+            pso_study: None,
         }
     }
 }
@@ -104,7 +150,7 @@ fn parse(args: &Args) -> Result<(PlantConfig, WalkConfig)> {
         "supported" => Mode::Supported,
         m => {
             return Err(bad(format!(
-                "--mode {m:?}: expected `report` or `supported`"
+                "--mode {m:?}: expected `report`, `supported` or `balanced`"
             )));
         }
     };
@@ -250,6 +296,9 @@ fn summary(r: &Run) -> Value {
 
 /// Runs `cargo xtask walk`.
 pub fn run(args: &Args) -> Result<()> {
+    if args.mode == "balanced" {
+        return crate::walk_balanced::run(args);
+    }
     let r = simulate(args)?;
     let s = summary(&r);
     if let Some(dir) = &args.out {

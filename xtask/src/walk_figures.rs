@@ -75,11 +75,23 @@ pub(crate) fn fig_4_4(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<()
 /// A stick-figure filmstrip (SVG): one figure every 0.1 s, at its true x, and an animated
 /// figure (SMIL) replaying the walk.
 pub(crate) fn filmstrip(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<()> {
-    let t = &r.table.time;
+    let fall = describe_fall(&r.out.fall);
+    filmstrip_of(&r.plant.model, &r.table, &fall, dir, stem, label)
+}
+
+/// The filmstrip of any series table with the nine coordinates (see [`filmstrip`]).
+pub(crate) fn filmstrip_of(
+    model: &biped_sim::Model,
+    table: &biped_gait::Table,
+    fall: &str,
+    dir: &Path,
+    stem: &str,
+    label: &str,
+) -> Result<()> {
+    let t = &table.time;
     let q: Vec<&[f64]> = (0..9)
-        .map(|i| col(&r.table, biped_dyn_name(i)))
+        .map(|i| col(table, biped_dyn_name(i)))
         .collect::<Result<_>>()?;
-    let model = &r.plant.model;
     let mut data = biped_dyn_data(model);
     let trunk = 1.28 - model.standing_hip_height_m;
     let every = ((0.1
@@ -115,7 +127,7 @@ pub(crate) fn filmstrip(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<
     let _ = writeln!(
         s,
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="14">Stick figures every 0.1 s: {label}. {}</text><line x1="0" y1="{:.1}" x2="{w:.0}" y2="{:.1}" stroke="#444"/>"##,
-        describe_fall(&r.out.fall),
+        fall,
         px([0.0, 0.0]).1,
         px([0.0, 0.0]).1
     );
@@ -141,18 +153,25 @@ pub(crate) fn filmstrip(r: &Run, dir: &Path, stem: &str, label: &str) -> Result<
     }
     s.push_str("</svg>\n");
     cli::write_text(&dir.join(format!("{stem}.svg")), &s)?;
-    animation(r, dir, &format!("{stem}_anim"), label, &q)?;
+    animation(model, table, fall, dir, &format!("{stem}_anim"), label, &q)?;
     Ok(())
 }
 
 /// An animated stick figure (SVG with SMIL `<animate>`), one frame per 20 ms in real time,
 /// seen from a camera following the hip (ground ticks every 0.1 m show the motion).
-fn animation(r: &Run, dir: &Path, stem: &str, label: &str, q: &[&[f64]]) -> Result<()> {
-    let t = &r.table.time;
+fn animation(
+    model: &biped_sim::Model,
+    table: &biped_gait::Table,
+    fall: &str,
+    dir: &Path,
+    stem: &str,
+    label: &str,
+    q: &[&[f64]],
+) -> Result<()> {
+    let t = &table.time;
     if t.len() < 2 {
         return Ok(());
     }
-    let model = &r.plant.model;
     let mut data = biped_dyn_data(model);
     let trunk = 1.28 - model.standing_hip_height_m;
     let every = ((0.02 / (t[1] - t[0])).round() as usize).max(1);
@@ -193,8 +212,7 @@ fn animation(r: &Run, dir: &Path, stem: &str, label: &str, q: &[&[f64]]) -> Resu
     let mut s = String::new();
     let _ = writeln!(
         s,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="13">{label}, real time ({dur:.2} s). {}</text><line x1="0" y1="{ground}" x2="{w}" y2="{ground}" stroke="#444"/>"##,
-        describe_fall(&r.out.fall)
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="13">{label}, real time ({dur:.2} s). {fall}</text><line x1="0" y1="{ground}" x2="{w}" y2="{ground}" stroke="#444"/>"##
     );
     let _ = write!(
         s,

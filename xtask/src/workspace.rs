@@ -31,7 +31,7 @@ pub struct Args {
     /// Voxel edge for the volume estimate, in the chain's unit (default: reach / 40).
     #[arg(long)]
     pub voxel: Option<f64>,
-    /// Directory for the figures and workspace.json.
+    /// Directory for the figures (of the first 100 000 samples) and workspace.json.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print JSON.
@@ -83,7 +83,10 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(dir) = &args.out {
         cli::ensure_dir(dir)?;
         figures(&ws, &chain, dir, "workspace")?;
-        cli::write_json(&dir.join("workspace.json"), &j)?;
+        cli::write_atomic(
+            &dir.join("workspace.json"),
+            (serde_json::to_string_pretty(&j)? + "\n").as_bytes(),
+        )?;
     }
     if args.json {
         cli::print_json(&j)?;
@@ -134,7 +137,16 @@ pub fn figures(ws: &Workspace, chain: &Chain, dir: &Path, stem: &str) -> Result<
     .save(dir, &format!("{stem}_planes"))?;
     plot::save_cloud3d(
         &ws.points,
-        &format!("Workspace of {} ({} samples)", chain.name, ws.samples),
+        &if ws.points.len() < ws.samples {
+            format!(
+                "Workspace of {} ({} samples, the first {} shown)",
+                chain.name,
+                ws.samples,
+                ws.points.len()
+            )
+        } else {
+            format!("Workspace of {} ({} samples)", chain.name, ws.samples)
+        },
         [
             &format!("x ({u})"),
             &format!("y ({u})"),

@@ -3,14 +3,18 @@
 //!
 //! Mapping: our planar (x, y) is URDF (x, z). Nine joints whose values are exactly q in the
 //! report's order and sign (eq. 3.1): `q1_x` (prismatic, axis 1 0 0) and `q2_z` (prismatic,
-//! axis 0 0 1) carry two massless links to the hip centre, `q3_pitch` turns the trunk, then
+//! axis 0 0 1) carry two links of negligible mass (1e-9 kg, so that MuJoCo loads the file)
+//! to the hip centre, `q3_pitch` turns the trunk, then
 //! `q4_hip_r`, `q5_knee_r`, `q6_ankle_r`, `q7_hip_l`, `q8_knee_l`, `q9_ankle_l`. A planar
 //! counter-clockwise angle (x towards y) is a rotation about URDF −y, so every revolute axis
 //! is `0 -1 0`. The names keep Pinocchio's name-ordered traversal equal to q. Each leg hangs
 //! at ±`hip_half_width_m` along y: an offset along the rotation axes changes nothing in the
-//! planar dynamics. Inertia tensors are diagonal with I_xx = I_yy = I_zz = the sagittal
-//! inertia (only I_yy enters the planar motion; equal values satisfy the triangle
-//! inequalities). Heel and toe spheres are collision geometry of the feet.
+//! planar dynamics. Inertia tensors: where the robot file gives a segment's 3-D tensor
+//! (`inertia_3d_kgm2`, ours x forward, y up, z right → URDF (x, −z, y)) it is written in
+//! full, with I_yy (the sagittal axis) the planar `inertia_kgm2` so that the planar motion is
+//! exactly this crate's; otherwise diagonal with I_xx = I_yy = I_zz = the sagittal inertia
+//! (placeholders satisfying the triangle inequalities). The left leg mirrors the products
+//! (ours Ixz, Iyz change sign). Heel and toe spheres are collision geometry of the feet.
 
 use std::fmt::Write as _;
 
@@ -20,13 +24,21 @@ use biped_model::{Robot, Segment};
 fn link(out: &mut String, name: &str, seg: &Segment, spheres: Option<(&Robot, bool)>) {
     let [cx, cy] = seg.com_m;
     let i = seg.inertia_kgm2;
+    // Full tensor (ours → URDF: x → x, y → z, z → −y); the left leg mirrors Ixz, Iyz.
+    let (ixx, iyy, izz, ixy, ixz, iyz) = match seg.inertia_3d_kgm2 {
+        Some([xx, yy, _zz, xy, xz, yz]) => {
+            let m = if name.ends_with("_l") { -1.0 } else { 1.0 };
+            (xx, i, yy, -m * xz, xy, -m * yz)
+        }
+        None => (i, i, i, 0.0, 0.0, 0.0),
+    };
     let _ = writeln!(out, "  <link name=\"{name}\">");
     let _ = writeln!(out, "    <inertial>");
     let _ = writeln!(out, "      <origin xyz=\"{cx} 0 {cy}\" rpy=\"0 0 0\"/>");
     let _ = writeln!(out, "      <mass value=\"{}\"/>", seg.mass_kg);
     let _ = writeln!(
         out,
-        "      <inertia ixx=\"{i}\" ixy=\"0\" ixz=\"0\" iyy=\"{i}\" iyz=\"0\" izz=\"{i}\"/>"
+        "      <inertia ixx=\"{ixx}\" ixy=\"{ixy}\" ixz=\"{ixz}\" iyy=\"{iyy}\" iyz=\"{iyz}\" izz=\"{izz}\"/>"
     );
     let _ = writeln!(out, "    </inertial>");
     if let Some((robot, _)) = spheres {
@@ -46,6 +58,24 @@ fn link(out: &mut String, name: &str, seg: &Segment, spheres: Option<(&Robot, bo
             let _ = writeln!(out, "    </collision>");
         }
     }
+    let _ = writeln!(out, "  </link>");
+}
+
+/// Mass (kg) and inertia (kg·m²) of the two intermediate links of the planar base. MuJoCo
+/// refuses moving bodies lighter than mjMINVAL (1e-15); 1e-9 kg changes D(q) by at most
+/// 2e-9 kg in D[0][0] and D[1][1] (relative 3e-11 for the 60 kg robot), and the links never
+/// rotate, so their inertia enters nothing.
+pub const BASE_LINK_MASS_KG: f64 = 1e-9;
+
+/// Writes one intermediate base link with the negligible [`BASE_LINK_MASS_KG`].
+fn base_link(out: &mut String, name: &str) {
+    let m = BASE_LINK_MASS_KG;
+    let _ = writeln!(out, "  <link name=\"{name}\">");
+    let _ = writeln!(
+        out,
+        "    <inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"{m}\"/>\
+         <inertia ixx=\"{m}\" ixy=\"0\" ixz=\"0\" iyy=\"{m}\" iyz=\"0\" izz=\"{m}\"/></inertial>"
+    );
     let _ = writeln!(out, "  </link>");
 }
 
@@ -97,8 +127,9 @@ pub fn urdf(robot: &Robot) -> String {
     );
     let _ = writeln!(out, "<robot name=\"{}\">", robot.name);
     let _ = writeln!(out, "  <link name=\"world\"/>");
-    let _ = writeln!(out, "  <link name=\"base_x\"/>");
-    let _ = writeln!(out, "  <link name=\"base_z\"/>");
+    for name in ["base_x", "base_z"] {
+        base_link(&mut out, name);
+    }
     joint(
         &mut out,
         "q1_x",

@@ -71,10 +71,7 @@ pub fn csv_string(table: &Table) -> String {
     s
 }
 
-/// Writes a table as CSV.
+/// Writes a table as CSV (atomically: temporary file + rename).
 pub fn write_csv(table: &Table, path: &Path) -> Result<(), GaitError> {
-    std::fs::write(path, csv_string(table)).map_err(|source| GaitError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::storage::write_atomic(path, csv_string(table).as_bytes())
 }

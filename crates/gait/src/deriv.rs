@@ -65,6 +65,17 @@ pub fn derivatives_into(
         out.qd.push(qd);
         out.qdd.push(qdd);
     }
+    if let Some(v) = [&out.q, &out.qd, &out.qdd]
+        .into_iter()
+        .flatten()
+        .copied()
+        .find(|v| !v.is_finite())
+    {
+        return Err(GaitError::NonFiniteResult {
+            what: format!("filtered derivatives (dt = {dt_s:e} s, {n} samples)"),
+            value: v,
+        });
+    }
     Ok(())
 }
 

@@ -116,6 +116,55 @@ pub enum GaitError {
         /// Cell text.
         text: String,
     },
+    /// A finite cell whose magnitude no gait quantity reaches (see
+    /// [`crate::MAX_ABS_VALUE`]); such values overflow the filter, the derivatives and the
+    /// plots downstream.
+    #[error(
+        "{origin}: line {line}, column {column} ({name}): {text:?} is out of range; values of \
+         a gait file must lie within ±{limit:e} (angles in deg or rad, lengths in m or mm, \
+         forces in N, time in s)"
+    )]
+    OutOfRange {
+        /// File name.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Column label.
+        name: String,
+        /// Cell text.
+        text: String,
+        /// The bound.
+        limit: f64,
+    },
+    /// Two consecutive times closer than [`crate::MIN_TIME_STEP_S`].
+    #[error(
+        "{origin}: line {line}, column 1 (time): time {value} is only {step:e} s after the \
+         previous row's {previous}; consecutive samples must be at least {min_step:e} s apart"
+    )]
+    TimeStepTooSmall {
+        /// File name.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// Previous time.
+        previous: f64,
+        /// Time on this line.
+        value: f64,
+        /// The step found (s).
+        step: f64,
+        /// The smallest step accepted (s).
+        min_step: f64,
+    },
+    /// A computation gave a NaN or an infinity (inputs at the edge of the bounds).
+    #[error("{what}: the result is not finite ({value}); the input is too extreme to process")]
+    NonFiniteResult {
+        /// What was computed, with the signal's name where known.
+        what: String,
+        /// The first non-finite value.
+        value: f64,
+    },
     /// Two columns share a label.
     #[error(
         "{origin}: line {line}, column {column}: duplicate column name {name:?} (first at \

@@ -140,6 +140,12 @@ pub fn lowpass_filtfilt_padded(
     f.pass(&ws.padded, &mut ws.tmp);
     ws.tmp.reverse();
     std::mem::swap(&mut ws.padded, &mut ws.tmp);
+    if let Some(v) = ws.padded.iter().copied().find(|v| !v.is_finite()) {
+        return Err(GaitError::NonFiniteResult {
+            what: format!("low-pass filter ({} samples)", x.len()),
+            value: v,
+        });
+    }
     Ok(pad)
 }
 

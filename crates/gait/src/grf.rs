@@ -103,7 +103,19 @@ impl LoadMapping {
                 origin: origin.into(),
                 line: p.row as usize,
                 column: p.col as usize,
-                message: e.to_string(),
+                // roxmltree quotes the offending character, which may be a line break:
+                // escape control characters so that the message stays one line.
+                message: e
+                    .to_string()
+                    .chars()
+                    .map(|c| {
+                        if c.is_control() {
+                            c.escape_default().to_string()
+                        } else {
+                            c.to_string()
+                        }
+                    })
+                    .collect(),
             }
         })?;
         let at = |node: roxmltree::Node, message: String| {

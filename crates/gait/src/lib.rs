@@ -72,5 +72,18 @@ pub use storage::{
 };
 pub use table::{Column, ColumnKind, Table, interpolate_hermite, interpolate_linear};
 
+/// Largest magnitude of any value read from a gait file (Storage or CSV), in the file's own
+/// units. The real recordings stay below 1e3 (`../shared/data`: forces ≤ 823 N, angles ≤ 72°);
+/// 1e9 leaves six orders of margin for any unit (mm, N·mm) while keeping filters,
+/// derivatives (÷ dt² with dt ≥ [`MIN_TIME_STEP_S`]) and plot ranges far from overflow: a
+/// single 1e308 in an IK file used to overflow the velocity plot's range and hang `gait`
+/// (the plotting library's tick search never ends on such a range).
+pub const MAX_ABS_VALUE: f64 = 1e9;
+
+/// Smallest step between consecutive times accepted from a file (s): 10 MHz, so that a
+/// 1 MHz record whose printed times differ by 1e-6 − rounding is read, and 1000×
+/// above any motion-capture or force-plate rate.
+pub const MIN_TIME_STEP_S: f64 = 1e-7;
+
 /// Minimum contact or flight duration (s) kept by [`events_from_force`] in the defaults.
 pub const DEFAULT_MIN_PHASE_S: f64 = 0.05;

@@ -151,11 +151,20 @@ impl ReferenceTrajectory {
         let stride_h = header_f64(t, "stride_time_s")?;
         let left_phase = header_f64(t, "left_phase")?;
         let speed_h = header_f64(t, "human_speed_mps")?;
-        if stride_h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        // Bounded, not only positive: a stride of 1e-320 s made the phase t/T infinite and
+        // every reference value NaN (found by the fuzz harness, issue 13).
+        if !(1e-3..=1e3).contains(&stride_h) {
             return Err(GaitError::InvalidParameter {
                 name: format!("{}: stride_time_s", t.origin),
                 value: stride_h,
-                expected: "a stride time > 0 s".into(),
+                expected: "a stride time between 0.001 and 1000 s".into(),
+            });
+        }
+        if speed_h.abs() > 1e3 {
+            return Err(GaitError::InvalidParameter {
+                name: format!("{}: human_speed_mps", t.origin),
+                value: speed_h,
+                expected: "a walking speed within ±1000 m/s".into(),
             });
         }
         let pelvis = if t.has("pelvis_tilt") && t.has("hip_tx") && t.has("hip_ty") {

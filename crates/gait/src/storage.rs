@@ -8,6 +8,8 @@
 //! columns ([`ColumnKind::Angle`]) are converted to radians; translations (`pelvis_tx`) and
 //! forces are never converted. A header without `inDegrees` is read as degrees only when a
 //! free line says "Angles are in degrees" (as OpenSim's IK output does), else radians.
+//! Every cell must be finite and within ±[`crate::MAX_ABS_VALUE`]; times must increase by
+//! at least [`crate::MIN_TIME_STEP_S`] (bounds that keep every later loop and plot finite).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -222,8 +224,12 @@ pub(crate) fn parse_rows_split<'a>(
     degrees: bool,
     split: impl Fn(&'a str) -> Vec<&'a str>,
 ) -> Result<Table, GaitError> {
+    // A hash map, not a scan of the labels before each one: O(n) for a label line of any
+    // length (a hostile 10⁵-label line took 5·10⁹ comparisons).
+    let mut seen: std::collections::HashMap<&str, usize> =
+        std::collections::HashMap::with_capacity(labels.len());
     for (j, name) in labels.iter().enumerate() {
-        if let Some(first) = labels[..j].iter().position(|l| l == name) {
+        if let Some(&first) = seen.get(name) {
             return Err(GaitError::DuplicateColumn {
                 origin: origin.to_string(),
                 line: label_line,
@@ -232,6 +238,7 @@ pub(crate) fn parse_rows_split<'a>(
                 name: name.to_string(),
             });
         }
+        seen.insert(name, j);
     }
     if labels.len() < 2 {
         return Err(GaitError::Mismatch {
@@ -284,16 +291,37 @@ pub(crate) fn parse_rows_split<'a>(
                     text: cell.to_string(),
                 });
             }
-            if j == 0
-                && let Some(&prev) = data[0].last()
-                && v <= prev
-            {
-                return Err(GaitError::TimeNotIncreasing {
+            if v.abs() > crate::MAX_ABS_VALUE {
+                return Err(GaitError::OutOfRange {
                     origin: origin.to_string(),
                     line: ln,
-                    previous: prev,
-                    value: v,
+                    column: j + 1,
+                    name: labels[j].to_string(),
+                    text: cell.to_string(),
+                    limit: crate::MAX_ABS_VALUE,
                 });
+            }
+            if j == 0
+                && let Some(&prev) = data[0].last()
+            {
+                if v <= prev {
+                    return Err(GaitError::TimeNotIncreasing {
+                        origin: origin.to_string(),
+                        line: ln,
+                        previous: prev,
+                        value: v,
+                    });
+                }
+                if v - prev < crate::MIN_TIME_STEP_S {
+                    return Err(GaitError::TimeStepTooSmall {
+                        origin: origin.to_string(),
+                        line: ln,
+                        previous: prev,
+                        value: v,
+                        step: v - prev,
+                        min_step: crate::MIN_TIME_STEP_S,
+                    });
+                }
             }
             data[j].push(v);
         }
@@ -399,8 +427,38 @@ pub fn write_storage(table: &Table, path: &Path, opts: &WriteOptions) -> Result<
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "table".into());
-    std::fs::write(path, storage_string(table, &name, opts)).map_err(|source| GaitError::Io {
+    write_atomic(path, storage_string(table, &name, opts).as_bytes())
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory, flushed and
+/// renamed over `path`, so an interrupted run never leaves a truncated file behind.
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), GaitError> {
+    use std::io::Write as _;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io = |source| GaitError::Io {
         path: path.to_path_buf(),
         source,
-    })
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "table".into());
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
+    let written = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
 }

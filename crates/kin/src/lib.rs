@@ -14,6 +14,7 @@ pub mod chain;
 pub mod dh;
 pub mod error;
 pub mod jacobian;
+pub mod lanes;
 pub mod pose;
 pub mod trig;
 pub mod workspace;

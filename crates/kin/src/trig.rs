@@ -23,7 +23,7 @@ const COSCOF: [f64; 6] = [
     4.166_666_666_666_659e-2,
 ];
 
-#[inline]
+#[inline(always)]
 fn horner(c: &[f64; 6], z: f64) -> f64 {
     ((((c[0] * z + c[1]) * z + c[2]) * z + c[3]) * z + c[4]) * z + c[5]
 }
@@ -31,20 +31,39 @@ fn horner(c: &[f64; 6], z: f64) -> f64 {
 /// (sin x, cos x).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() >= 1e5 {
+    if !in_fast_range(x) {
         return x.sin_cos();
     }
-    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    sin_cos_reduced(x)
+}
+
+/// True where [`sin_cos`] uses the polynomial path (finite, |x| < 1e5 rad).
+#[inline(always)]
+pub fn in_fast_range(x: f64) -> bool {
+    x.abs() < 1e5
+}
+
+/// The polynomial path of [`sin_cos`] for |x| < 1e5 (no range check). Written with
+/// additions, a bit mask and selects only (no `round`/`floor`, which are library calls on
+/// baseline x86-64, no integer conversion, no table lookup), so that the same function
+/// applied lane by lane (`crate::lanes`) vectorises and gives bit-identical results:
+/// t = 2x/π + 1.5·2⁵², whose rounding gives k = t − 1.5·2⁵² = the nearest integer to 2x/π
+/// and whose two lowest mantissa bits are q = k mod 4 (ulp of t is 1 and 2⁵¹ ≡ 0 mod 4);
+/// r = x − k·π/2 (two parts); sin x = (s, c, −s, −c)[q], cos x = (c, −s, −c, s)[q].
+#[inline(always)]
+pub fn sin_cos_reduced(x: f64) -> (f64, f64) {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2⁵²
+    let t = x * std::f64::consts::FRAC_2_PI + SHIFT;
+    let k = t - SHIFT;
+    let q = t.to_bits() & 3;
     let r = (x - k * PIO2_1) - k * PIO2_1T;
     let z = r * r;
     let s = r + r * z * horner(&SINCOF, z);
     let c = 1.0 - 0.5 * z + z * z * horner(&COSCOF, z);
-    // Quadrant k mod 4 without a data-dependent branch (random joint angles in the workspace
-    // sampling would mispredict a `match`): sin x = [s, c, −s, −c][k mod 4] and
-    // cos x = the next entry.
-    let q = (k as i64 & 3) as usize;
-    let table = [s, c, -s, -c];
-    (table[q], table[(q + 1) & 3])
+    let (sv, cv) = if q & 1 == 1 { (c, s) } else { (s, c) };
+    let sin = if q & 2 != 0 { -sv } else { sv };
+    let cos = if (q + 1) & 2 != 0 { -cv } else { cv };
+    (sin, cos)
 }
 
 #[cfg(test)]

@@ -5,8 +5,14 @@
 //! Determinism: samples are drawn in chunks of [`CHUNK`]; chunk c uses its own ChaCha8
 //! stream (`seed`, stream c), so sample k is the same number whatever the thread count and
 //! whatever N (the first N₁ samples of a run with N₂ > N₁ are those of the N₁ run: bounds
-//! grow monotonically with N). Chunks are evaluated in parallel with rayon and written in
-//! place; the min/max reductions and the sorted voxel list do not depend on the order.
+//! grow monotonically with N). Chunks are evaluated in parallel with rayon, eight poses per
+//! SIMD register ([`crate::lanes`], bit-identical to the scalar FK), and streamed into the
+//! min/max bounds and a voxel set (a union), neither of which depends on the order: memory
+//! is bounded by the voxel grid and the kept points ([`KEPT_POINTS`]), not by N.
+
+use std::collections::HashSet;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -14,6 +20,8 @@ use rayon::prelude::*;
 
 use crate::chain::Chain;
 use crate::error::KinError;
+use crate::lanes::{LANES, end_positions_batch};
+use crate::trig::in_fast_range;
 
 /// Samples per random stream.
 pub const CHUNK: usize = 512;
@@ -27,7 +35,7 @@ pub struct WorkspaceConfig {
     pub seed: u64,
     /// Edge of the voxels of the volume estimate, in the chain's unit.
     pub voxel: f64,
-    /// Keep the point cloud in the result (for plots).
+    /// Keep the first `min(N, KEPT_POINTS)` end positions in the result (for plots).
     pub keep_points: bool,
 }
 
@@ -48,7 +56,7 @@ pub struct Workspace {
     pub occupied_voxels: usize,
     /// Occupied volume = occupied voxels × voxel³, chain unit³.
     pub volume: f64,
-    /// End positions (empty unless `keep_points`).
+    /// End positions of the first `min(N, KEPT_POINTS)` samples (empty unless `keep_points`).
     pub points: Vec<[f64; 3]>,
 }
 
@@ -59,28 +67,174 @@ fn uniform(rng: &mut ChaCha8Rng) -> f64 {
     (f64::from(rng.next_u32()) + 0.5) * (1.0 / 4_294_967_296.0)
 }
 
-/// Fills `out` with the end positions of chunk `c` of the sample sequence.
-fn sample_chunk(chain: &Chain, seed: u64, c: usize, out: &mut [[f64; 3]]) {
+/// Points kept for figures when [`WorkspaceConfig::keep_points`] is set: the first
+/// `min(N, KEPT_POINTS)` samples (i.i.d. uniform draws of the seeded streams, hence a
+/// uniform, seeded subsample of any longer run). 100 000 points = 2.4 MB, whatever N.
+pub const KEPT_POINTS: usize = 100_000;
+
+/// Largest voxel bitmap (cells) before the exact hash-set count is used: 2²⁸ bits = 32 MiB.
+const MAX_BITMAP_CELLS: i64 = 1 << 28;
+
+/// Blocks of [`LANES`] samples per chunk.
+const BLOCKS: usize = CHUNK / LANES;
+
+/// Fills `out` (≤ [`CHUNK`] samples) with the end positions of chunk `c` of the sequence:
+/// sample k of the chunk takes the 7 (dof) next 32-bit draws of stream c, in order.
+fn sample_chunk(chain: &Chain, seed: u64, c: usize, out: &mut [[f64; 3]], lanes: bool) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(c as u64);
     let n = chain.dof();
-    let mut q = [0.0f64; 16];
-    for p in out.iter_mut() {
-        for (qi, j) in q.iter_mut().zip(&chain.joints) {
-            *qi = j.min + (j.max - j.min) * uniform(&mut rng);
+    if !lanes {
+        let mut q = [0.0f64; 16];
+        for p in out.iter_mut() {
+            for (qi, j) in q.iter_mut().zip(&chain.joints) {
+                *qi = j.min + (j.max - j.min) * uniform(&mut rng);
+            }
+            *p = chain.end_position_unchecked(&q[..n]);
         }
-        *p = chain.end_position_unchecked(&q[..n]);
+        return;
+    }
+    let mut q = [[[0.0f64; LANES]; 16]; BLOCKS];
+    let blocks = out.len().div_ceil(LANES);
+    for (k, _) in out.iter().enumerate() {
+        let (b, l) = (k / LANES, k % LANES);
+        for (i, j) in chain.joints.iter().enumerate() {
+            q[b][i][l] = j.min + (j.max - j.min) * uniform(&mut rng);
+        }
+    }
+    let mut pos = [[[0.0f64; LANES]; 3]; BLOCKS];
+    end_positions_batch(chain, &q[..blocks], &mut pos[..blocks]);
+    for (k, p) in out.iter_mut().enumerate() {
+        let (b, l) = (k / LANES, k % LANES);
+        *p = [pos[b][0][l], pos[b][1][l], pos[b][2][l]];
+    }
+}
+
+/// True when every θ = q + offset inside the limits takes the polynomial `sin_cos`, so
+/// the lane path gives the scalar path's bits.
+fn lanes_apply(chain: &Chain) -> bool {
+    chain.joints.iter().all(|j| {
+        in_fast_range(j.min + j.offset)
+            && in_fast_range(j.max + j.offset)
+            && in_fast_range(j.min)
+            && in_fast_range(j.max)
+    })
+}
+
+/// The voxel set, counted while streaming: a shared bitmap over the cells that the chain's
+/// reach can touch, or an exact hash set when that grid would be too large.
+enum Voxels {
+    Bitmap {
+        lo: i64,
+        n: i64,
+        bits: Vec<AtomicU64>,
+    },
+    Set(Mutex<HashSet<[i64; 3]>>),
+}
+
+impl Voxels {
+    fn new(reach: f64, inv: f64) -> Self {
+        let (lo, hi) = (cell(-reach, inv), cell(reach, inv));
+        let cells = hi
+            .checked_sub(lo)
+            .and_then(|d| d.checked_add(1))
+            .and_then(|n| n.checked_mul(n)?.checked_mul(n).map(|c| (n, c)));
+        match cells {
+            Some((n, c)) if c <= MAX_BITMAP_CELLS => Voxels::Bitmap {
+                lo,
+                n,
+                bits: (0..(c as usize).div_ceil(64))
+                    .map(|_| AtomicU64::new(0))
+                    .collect(),
+            },
+            _ => Voxels::Set(Mutex::new(HashSet::new())),
+        }
+    }
+
+    fn insert(&self, points: &[[f64; 3]], inv: f64) {
+        match self {
+            Voxels::Bitmap { lo, n, bits } => {
+                let idx = |v: f64| (cell(v, inv) - lo).clamp(0, n - 1);
+                for p in points {
+                    let i = (idx(p[0]) * n + idx(p[1])) * n + idx(p[2]);
+                    let (w, b) = ((i >> 6) as usize, 1u64 << (i & 63));
+                    if bits[w].load(Ordering::Relaxed) & b == 0 {
+                        bits[w].fetch_or(b, Ordering::Relaxed);
+                    }
+                }
+            }
+            Voxels::Set(set) => {
+                let mut local: Vec<[i64; 3]> = points
+                    .iter()
+                    .map(|p| [cell(p[0], inv), cell(p[1], inv), cell(p[2], inv)])
+                    .collect();
+                local.sort_unstable();
+                local.dedup();
+                let mut g = set.lock().unwrap_or_else(|e| e.into_inner());
+                g.extend(local);
+            }
+        }
+    }
+
+    fn count(self) -> usize {
+        match self {
+            Voxels::Bitmap { bits, .. } => bits
+                .into_iter()
+                .map(|w| w.into_inner().count_ones() as usize)
+                .sum(),
+            Voxels::Set(set) => set.into_inner().unwrap_or_else(|e| e.into_inner()).len(),
+        }
+    }
+}
+
+/// Voxel index of a coordinate (saturating for huge or non-finite values).
+#[inline]
+fn cell(v: f64, inv: f64) -> i64 {
+    (v * inv).floor() as i64
+}
+
+/// Per-thread running state: bounds and the kept chunks.
+struct Acc {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    kept: Vec<(usize, Vec<[f64; 3]>)>,
+}
+
+impl Acc {
+    fn new() -> Self {
+        Acc {
+            lo: [f64::INFINITY; 3],
+            hi: [f64::NEG_INFINITY; 3],
+            kept: Vec::new(),
+        }
+    }
+
+    fn merge(mut self, o: Acc) -> Acc {
+        for k in 0..3 {
+            self.lo[k] = self.lo[k].min(o.lo[k]);
+            self.hi[k] = self.hi[k].max(o.hi[k]);
+        }
+        self.kept.extend(o.kept);
+        self
     }
 }
 
 /// Samples the workspace of `chain` within its joint limits (eq. 2.6).
+///
+/// Streams: each chunk of [`CHUNK`] samples is drawn, evaluated ([`LANES`] at a time) and
+/// folded into the bounds and the voxel set at once, so memory does not grow with N (a
+/// voxel bitmap over the reach, ≤ 32 MiB, plus at most [`KEPT_POINTS`] points when asked).
+/// Bounds are min/max and the voxel set a union, so neither depends on the order in which
+/// threads fold the chunks: the result is bit-identical for any thread count.
 pub fn sample_workspace(chain: &Chain, cfg: &WorkspaceConfig) -> Result<Workspace, KinError> {
     if cfg.samples == 0 {
         return Err(KinError::BadConfig("samples must be at least 1".into()));
     }
-    if !(cfg.voxel.is_finite() && cfg.voxel > 0.0) {
+    let v3 = cfg.voxel.powi(3);
+    if !(cfg.voxel.is_finite() && cfg.voxel > 0.0 && v3.is_finite() && v3 > 0.0) {
         return Err(KinError::BadConfig(format!(
-            "voxel edge must be a positive length, got {}",
+            "voxel edge must be a positive length whose cube is a finite, non-zero volume \
+             (about 1e-100 to 1e100), got {}",
             cfg.voxel
         )));
     }
@@ -90,42 +244,50 @@ pub fn sample_workspace(chain: &Chain, cfg: &WorkspaceConfig) -> Result<Workspac
             chain.dof()
         )));
     }
-    let mut points = vec![[0.0f64; 3]; cfg.samples];
-    points
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(c, out)| sample_chunk(chain, cfg.seed, c, out));
-    let (min, max) = points
-        .par_iter()
-        .fold(
-            || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
-            |(mut lo, mut hi), p| {
-                for k in 0..3 {
-                    lo[k] = lo[k].min(p[k]);
-                    hi[k] = hi[k].max(p[k]);
+    let inv = 1.0 / cfg.voxel;
+    let reach: f64 = chain.joints.iter().map(|j| j.a.abs() + j.d.abs()).sum();
+    let voxels = Voxels::new(reach, inv);
+    let lanes = lanes_apply(chain);
+    let n_chunks = cfg.samples.div_ceil(CHUNK);
+    let kept_chunks = if cfg.keep_points {
+        KEPT_POINTS.min(cfg.samples).div_ceil(CHUNK)
+    } else {
+        0
+    };
+    let acc = (0..n_chunks)
+        .into_par_iter()
+        .fold(Acc::new, |mut acc, c| {
+            let len = CHUNK.min(cfg.samples - c * CHUNK);
+            let mut buf = [[0.0f64; 3]; CHUNK];
+            let pts = &mut buf[..len];
+            sample_chunk(chain, cfg.seed, c, pts, lanes);
+            for p in pts.iter() {
+                for (k, &v) in p.iter().enumerate() {
+                    acc.lo[k] = acc.lo[k].min(v);
+                    acc.hi[k] = acc.hi[k].max(v);
                 }
-                (lo, hi)
-            },
-        )
-        .reduce(
-            || ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
-            |(a, b), (c, d)| {
-                (
-                    [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
-                    [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
-                )
-            },
-        );
-    let occupied_voxels = occupied_voxels(&points, cfg.voxel);
-    let volume = occupied_voxels as f64 * cfg.voxel.powi(3);
+            }
+            voxels.insert(pts, inv);
+            if c < kept_chunks {
+                acc.kept.push((c, pts.to_vec()));
+            }
+            acc
+        })
+        .reduce(Acc::new, Acc::merge);
+    let mut kept = acc.kept;
+    kept.sort_unstable_by_key(|(c, _)| *c);
+    let mut points: Vec<[f64; 3]> = kept.into_iter().flat_map(|(_, v)| v).collect();
+    points.truncate(KEPT_POINTS.min(cfg.samples));
     if !cfg.keep_points {
         points = Vec::new();
     }
+    let occupied_voxels = voxels.count();
+    let volume = occupied_voxels as f64 * v3;
     Ok(Workspace {
         samples: cfg.samples,
         seed: cfg.seed,
-        min,
-        max,
+        min: acc.lo,
+        max: acc.hi,
         voxel: cfg.voxel,
         occupied_voxels,
         volume,

@@ -88,6 +88,11 @@ fn bad_config_is_an_error() {
     assert!(sample_workspace(&chain, &c).is_err());
     c.voxel = f64::NAN;
     assert!(sample_workspace(&chain, &c).is_err());
+    // Finite edges whose cube overflows or underflows (volume ∞ or 0).
+    for v in [1e200, 1e-200] {
+        c.voxel = v;
+        assert!(sample_workspace(&chain, &c).is_err(), "{v}");
+    }
 }
 
 /// The bitmap count equals a brute-force count of distinct voxel triples (second method),
@@ -110,4 +115,86 @@ fn voxel_count_matches_brute_force() {
             set.len()
         );
     }
+}
+
+/// The lane (SIMD) path gives the scalar FK's bits: every kept sample equals
+/// `Chain::end_position_unchecked` of the same draws, redrawn here from the documented
+/// stream layout (chunk c = ChaCha8 stream c; per sample, one 32-bit draw per joint,
+/// θ = min + (max − min)·(u + ½)/2³²). Exact equality, no tolerance: the lanes run the same
+/// IEEE operations in the same order.
+#[test]
+fn lanes_equal_scalar_fk() {
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+    let chain = robot_chain();
+    let n = 2 * biped_kin::workspace::CHUNK + 77; // a partial last chunk and a partial block
+    let ws = sample_workspace(&chain, &cfg(n, 5)).expect("ws");
+    assert_eq!(ws.points.len(), n);
+    let mut k = 0;
+    for c in 0..n.div_ceil(biped_kin::workspace::CHUNK) {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        rng.set_stream(c as u64);
+        for _ in 0..biped_kin::workspace::CHUNK.min(n - k) {
+            let q: Vec<f64> = chain
+                .joints
+                .iter()
+                .map(|j| {
+                    let u = (f64::from(rng.next_u32()) + 0.5) * (1.0 / 4_294_967_296.0);
+                    j.min + (j.max - j.min) * u
+                })
+                .collect();
+            assert_eq!(ws.points[k], chain.end_position_unchecked(&q), "sample {k}");
+            // And the fast sin_cos FK agrees with the plain transform product to 1e-15 m.
+            let plain = chain.fk(&q).expect("fk").translation;
+            for a in 0..3 {
+                assert!((ws.points[k][a] - plain[a]).abs() < 1e-15);
+            }
+            k += 1;
+        }
+    }
+}
+
+/// The streamed voxel count equals the count over the kept cloud (second method), and
+/// the bounds are those of the cloud.
+#[test]
+fn streamed_statistics_equal_those_of_the_cloud() {
+    let chain = robot_chain();
+    for voxel in [0.02, 0.003] {
+        let mut c = cfg(20000, 4);
+        c.voxel = voxel;
+        let ws = sample_workspace(&chain, &c).expect("ws");
+        assert_eq!(
+            ws.occupied_voxels,
+            biped_kin::workspace::occupied_voxels(&ws.points, voxel)
+        );
+        for k in 0..3 {
+            let lo = ws.points.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+            let hi = ws
+                .points
+                .iter()
+                .map(|p| p[k])
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!((ws.min[k], ws.max[k]), (lo, hi));
+        }
+    }
+}
+
+/// Beyond KEPT_POINTS the cloud stays at that size (memory bounded by what is kept) and is
+/// the prefix of the sequence; without keep_points nothing is kept.
+#[test]
+fn kept_cloud_is_bounded_and_a_prefix() {
+    use biped_kin::workspace::KEPT_POINTS;
+    let chain = robot_chain();
+    let big = sample_workspace(&chain, &cfg(KEPT_POINTS + 3000, 2)).expect("ws");
+    assert_eq!(big.points.len(), KEPT_POINTS);
+    let small = sample_workspace(&chain, &cfg(5000, 2)).expect("ws");
+    assert_eq!(&big.points[..5000], &small.points[..]);
+    let mut c = cfg(5000, 2);
+    c.keep_points = false;
+    let none = sample_workspace(&chain, &c).expect("ws");
+    assert!(none.points.is_empty());
+    assert_eq!(
+        (none.min, none.max, none.occupied_voxels),
+        (small.min, small.max, small.occupied_voxels)
+    );
 }

@@ -89,11 +89,47 @@ pub struct ChainDesc {
     pub joints: Vec<JointDesc>,
 }
 
+/// Largest |a| or |d| of a DH joint, in the chain's unit (1e9 mm = 1000 km): far beyond any
+/// robot, and small enough that sums and products of the FK stay finite.
+pub const MAX_CHAIN_LENGTH: f64 = 1e9;
+
+/// Largest |angle| (twist, offset, limit) of a DH joint, rad: 1e4 rad ≈ 1600 turns, so
+/// θ = q + offset stays inside the fast, accurate range of the FK's sine (|θ| < 1e5).
+pub const MAX_CHAIN_ANGLE_RAD: f64 = 1e4;
+
+/// serde_json quotes the offending key, which may hold a line break (`unknown field
+/// "m\n_rad"`): escape control characters so that the message stays one line (issue 13).
+fn one_line(e: ModelError) -> ModelError {
+    match e {
+        ModelError::Json {
+            origin,
+            line,
+            column,
+            message,
+        } => ModelError::Json {
+            origin,
+            line,
+            column,
+            message: message
+                .chars()
+                .map(|c| {
+                    if c.is_control() {
+                        c.escape_default().to_string()
+                    } else {
+                        c.to_string()
+                    }
+                })
+                .collect(),
+        },
+        other => other,
+    }
+}
+
 impl ChainDesc {
     /// Parses and validates a chain from JSON text; `origin` names the source in errors.
     pub fn from_json_str(text: &str, origin: &str) -> Result<Self, ModelError> {
         let chain: ChainDesc =
-            serde_json::from_str(text).map_err(|e| ModelError::json(origin, &e))?;
+            serde_json::from_str(text).map_err(|e| one_line(ModelError::json(origin, &e)))?;
         chain.validate("")?;
         Ok(chain)
     }
@@ -135,6 +171,24 @@ impl ChainDesc {
             finite(|| f("offset_rad"), j.offset_rad)?;
             finite(|| f("min_rad"), j.min_rad)?;
             finite(|| f("max_rad"), j.max_rad)?;
+            for (name, v, limit, what) in [
+                ("a", j.a, MAX_CHAIN_LENGTH, "lengths"),
+                ("d", j.d, MAX_CHAIN_LENGTH, "lengths"),
+                ("alpha_rad", j.alpha_rad, MAX_CHAIN_ANGLE_RAD, "angles"),
+                ("offset_rad", j.offset_rad, MAX_CHAIN_ANGLE_RAD, "angles"),
+                ("min_rad", j.min_rad, MAX_CHAIN_ANGLE_RAD, "angles"),
+                ("max_rad", j.max_rad, MAX_CHAIN_ANGLE_RAD, "angles"),
+            ] {
+                if v.abs() > limit {
+                    return Err(ModelError::Invalid {
+                        field: f(name),
+                        message: format!(
+                            "{v} is out of range; {what} of a DH chain must lie within \
+                             ±{limit:e} (in the chain's unit for lengths, rad for angles)"
+                        ),
+                    });
+                }
+            }
             if j.min_rad >= j.max_rad {
                 return Err(ModelError::BadRange {
                     field: format!("{prefix}joints[{i}] ({})", j.name),

@@ -118,3 +118,44 @@ pub(crate) fn positive(field: impl Fn() -> String, value: f64) -> Result<(), Mod
         })
     }
 }
+
+/// Checks that `value` is finite, > 0 and at most `max` (a physical range: a robot of
+/// 1e308 m or a gravity of 1e308 m/s² is a typo, and it would overflow the dynamics).
+pub(crate) fn positive_at_most(
+    field: impl Fn() -> String,
+    value: f64,
+    max: f64,
+    unit: &str,
+) -> Result<(), ModelError> {
+    positive(&field, value)?;
+    if value <= max {
+        Ok(())
+    } else {
+        Err(ModelError::Invalid {
+            field: field(),
+            message: format!(
+                "{value} is not physical for a walking robot; expected at most {max} {unit}"
+            ),
+        })
+    }
+}
+
+/// Checks that `value` is finite with |value| ≤ `max_abs` (a physical range).
+pub(crate) fn finite_within(
+    field: impl Fn() -> String,
+    value: f64,
+    max_abs: f64,
+    unit: &str,
+) -> Result<(), ModelError> {
+    finite(&field, value)?;
+    if value.abs() <= max_abs {
+        Ok(())
+    } else {
+        Err(ModelError::Invalid {
+            field: field(),
+            message: format!(
+                "{value} is not physical for a walking robot; expected within ±{max_abs} {unit}"
+            ),
+        })
+    }
+}

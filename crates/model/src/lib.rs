@@ -17,6 +17,7 @@ mod error;
 mod robot;
 
 pub use chain::{ChainDesc, DhConvention, JointDesc, LengthUnit};
+pub use chain::{MAX_CHAIN_ANGLE_RAD, MAX_CHAIN_LENGTH};
 pub use error::ModelError;
 pub use robot::{ContactGeometry, Robot, Segment, Segments};
 

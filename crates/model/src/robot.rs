@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::chain::ChainDesc;
-use crate::error::{ModelError, finite, positive};
+use crate::error::{ModelError, finite_within, positive, positive_at_most};
 
 /// One rigid segment in the sagittal plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,6 +28,12 @@ pub struct Segment {
     /// Joint-to-joint length, m (thigh: hip→knee, shank: knee→ankle); `null` for trunk, foot.
     #[serde(default)]
     pub length_m: Option<f64>,
+    /// Full 3-D inertia about the COM in the segment frame (x forward, y up, z to the right;
+    /// the right leg's, the left leg mirrors Ixz and Iyz), OpenSim's order
+    /// `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`, kg·m². Optional (older files have none); used by the
+    /// 3-D inverse dynamics and the URDF export (`docs/model.md`, "3-D inertias").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_3d_kgm2: Option<[f64; 6]>,
 }
 
 /// The four segment types; each leg has one thigh, one shank and one foot.
@@ -81,6 +87,42 @@ pub struct Robot {
     pub leg_chain: ChainDesc,
 }
 
+/// A physical inertia tensor: finite, positive principal moments Ixx, Iyy, Izz satisfying
+/// the triangle inequalities (each ≤ the sum of the other two), positive definite.
+fn check_inertia_3d(field: &str, i: [f64; 6]) -> Result<(), ModelError> {
+    for (k, v) in i.iter().enumerate() {
+        finite_within(|| format!("{field}[{k}]"), *v, 1e4, "kg·m²")?;
+    }
+    for (k, v) in i.iter().take(3).enumerate() {
+        positive(|| format!("{field}[{k}]"), *v)?;
+    }
+    let [xx, yy, zz, xy, xz, yz] = i;
+    let bad = |m: String| ModelError::Invalid {
+        field: field.to_string(),
+        message: m,
+    };
+    for (a, b, c, n) in [
+        (xx, yy, zz, "Ixx"),
+        (yy, xx, zz, "Iyy"),
+        (zz, xx, yy, "Izz"),
+    ] {
+        if a > (b + c) * (1.0 + 1e-9) {
+            return Err(bad(format!(
+                "{n} = {a} exceeds the sum of the other two principal moments ({}): no rigid body has this inertia",
+                b + c
+            )));
+        }
+    }
+    let m2 = xx * yy - xy * xy;
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    if !(m2 > 0.0 && det > 0.0) {
+        return Err(bad(
+            "the tensor [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]] must be positive definite".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Allowed difference between the sum of the segment masses and `total_mass_kg`.
 pub const MASS_TOLERANCE_KG: f64 = 1e-3;
 
@@ -114,10 +156,15 @@ impl Robot {
 
     /// Checks every rule; the error names the field and the rule broken.
     pub fn validate(&self) -> Result<(), ModelError> {
-        positive(|| "height_m".into(), self.height_m)?;
-        positive(|| "total_mass_kg".into(), self.total_mass_kg)?;
-        positive(|| "gravity_mps2".into(), self.gravity_mps2)?;
-        positive(|| "hip_half_width_m".into(), self.hip_half_width_m)?;
+        positive_at_most(|| "height_m".into(), self.height_m, 10.0, "m")?;
+        positive_at_most(|| "total_mass_kg".into(), self.total_mass_kg, 1e4, "kg")?;
+        positive_at_most(|| "gravity_mps2".into(), self.gravity_mps2, 100.0, "m/s²")?;
+        positive_at_most(
+            || "hip_half_width_m".into(),
+            self.hip_half_width_m,
+            10.0,
+            "m",
+        )?;
         let s = &self.segments;
         for (name, seg, needs_length) in [
             ("trunk", &s.trunk, false),
@@ -126,12 +173,15 @@ impl Robot {
             ("foot", &s.foot, false),
         ] {
             let f = |k: &str| format!("segments.{name}.{k}");
-            positive(|| f("mass_kg"), seg.mass_kg)?;
-            finite(|| f("com_m[0]"), seg.com_m[0])?;
-            finite(|| f("com_m[1]"), seg.com_m[1])?;
-            positive(|| f("inertia_kgm2"), seg.inertia_kgm2)?;
+            positive_at_most(|| f("mass_kg"), seg.mass_kg, 1e4, "kg")?;
+            finite_within(|| f("com_m[0]"), seg.com_m[0], 10.0, "m")?;
+            finite_within(|| f("com_m[1]"), seg.com_m[1], 10.0, "m")?;
+            positive_at_most(|| f("inertia_kgm2"), seg.inertia_kgm2, 1e4, "kg·m²")?;
+            if let Some(i) = seg.inertia_3d_kgm2 {
+                check_inertia_3d(&f("inertia_3d_kgm2"), i)?;
+            }
             match seg.length_m {
-                Some(l) => positive(|| f("length_m"), l)?,
+                Some(l) => positive_at_most(|| f("length_m"), l, 10.0, "m")?,
                 None if needs_length => {
                     return Err(ModelError::Invalid {
                         field: f("length_m"),
@@ -157,7 +207,7 @@ impl Robot {
             ("toe_m[0]", c.toe_m[0]),
             ("toe_m[1]", c.toe_m[1]),
         ] {
-            finite(|| format!("contact.{k}"), v)?;
+            finite_within(|| format!("contact.{k}"), v, 10.0, "m")?;
         }
         if c.toe_m[0] <= c.heel_m[0] {
             return Err(ModelError::Invalid {

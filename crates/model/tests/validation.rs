@@ -162,3 +162,31 @@ fn empty_chain_and_duplicate_joint_names_are_rejected() {
             .contains("duplicate joint name")
     );
 }
+
+#[test]
+fn extreme_but_finite_values_are_refused_as_not_physical() {
+    // Issue 13's fuzz finding: a gravity of 1e308 m/s² was accepted and turned the dynamics'
+    // outputs into null. Each bound names the field and the range.
+    for (path, v, needle) in [
+        (&["gravity_mps2"][..], 1e308, "gravity_mps2"),
+        (&["height_m"][..], 1e6, "height_m"),
+        (
+            &["segments", "thigh", "length_m"][..],
+            1e9,
+            "segments.thigh.length_m",
+        ),
+        (
+            &["segments", "trunk", "com_m"][..],
+            f64::NAN,
+            "segments.trunk.com_m",
+        ),
+    ] {
+        let e = if path.last() == Some(&"com_m") {
+            err_of(path, serde_json::json!([1e300, 0.2]))
+        } else {
+            err_of(path, v.into())
+        };
+        assert!(e.contains(needle), "{e}");
+        assert!(e.contains("not physical") || e.contains("finite"), "{e}");
+    }
+}

@@ -2,11 +2,13 @@
 //! report Table 4.1's m = 100, D = 12), and parallel evaluation of an expensive cost
 //! (≈ 1 ms per particle, a calibrated busy loop) on explicit rayon pools of 1 and 2 threads;
 //! and the whole `minimize` loop with a trivial cost (swarm update plus rayon dispatch).
+//! The overhead is measured for every preset and for the topologies, boundary and velocity
+//! rules of issue 12 (target: ≤ 0.3 µs per particle update).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use biped_pso::{Bounds, Swarm, Variant, minimize};
+use biped_pso::{Boundary, Bounds, Config, Swarm, Topology, Variant, VelocityHandler, minimize};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 /// A deterministic cost that burns `work` loop iterations (pure function of `x`).
@@ -51,16 +53,38 @@ fn time_one(work: u64) -> Duration {
 
 fn overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("swarm_overhead");
-    for variant in [Variant::Report, Variant::Constriction] {
+    // The presets, and the issue-12 rules on top of `pyswarms` (periodic bounds). The costs
+    // never improve after the first tell: the random topology re-draws its links at every
+    // tell and the restart rule fires every 100 (worst cases).
+    let with = |f: fn(&mut Config)| {
+        let mut c = Variant::Pyswarms.config();
+        f(&mut c);
+        c
+    };
+    let cases: Vec<(&str, Config)> = vec![
+        ("report", Variant::Report.config()),
+        ("constriction", Variant::Constriction.config()),
+        ("pyswarms", Variant::Pyswarms.config()),
+        ("periodic-restart", Variant::PeriodicRestart.config()),
+        ("ring2", with(|c| c.topology = Topology::Ring { k: 2 })),
+        ("von-neumann", with(|c| c.topology = Topology::VonNeumann)),
+        ("random3", with(|c| c.topology = Topology::Random { k: 3 })),
+        ("shrink", with(|c| c.boundary = Boundary::Shrink)),
+        (
+            "reflective-adjust",
+            with(|c| {
+                c.boundary = Boundary::Reflect;
+                c.velocity_handler = Some(VelocityHandler::Adjust);
+            }),
+        ),
+    ];
+    for (name, cfg) in cases {
         let m = 100;
         let bounds = Bounds::uniform(12, 0.0, 120.0).expect("valid bounds");
-        let cfg = variant
-            .config()
-            .with_particles(m)
-            .with_max_iters(usize::MAX);
+        let cfg = cfg.with_particles(m).with_max_iters(usize::MAX);
         let costs: Vec<f64> = (0..m).map(|i| ((i * 37) % 101) as f64).collect();
         g.throughput(Throughput::Elements(m as u64));
-        g.bench_function(BenchmarkId::new("tell_100x12", variant.name()), |b| {
+        g.bench_function(BenchmarkId::new("tell_100x12", name), |b| {
             let mut swarm = Swarm::new(bounds.clone(), cfg.clone()).expect("valid config");
             b.iter(|| {
                 black_box(swarm.ask());

@@ -109,11 +109,31 @@ pub enum PsoError {
     /// A preset name that is not known.
     #[error(
         "unknown PSO variant {name:?}; expected one of report, kennedy-eberhart, shi-eberhart, \
-         constriction, spso2011"
+         constriction, spso2011, pyswarms, periodic-restart"
     )]
     UnknownVariant {
         /// The name given.
         name: String,
+    },
+    /// A handler, topology or initialisation name that is not known.
+    #[error("unknown {what} {name:?}; expected one of {expected}")]
+    UnknownName {
+        /// What was named (`boundary handler`, `velocity handler`, `topology`, …).
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names accepted.
+        expected: &'static str,
+    },
+    /// A topology whose neighbourhood size does not fit the swarm.
+    #[error("topology {topology}: swarm of {particles} particles; expected {expected}")]
+    TopologySize {
+        /// The topology (e.g. `ring:40`).
+        topology: String,
+        /// Swarm size.
+        particles: usize,
+        /// The valid range.
+        expected: &'static str,
     },
     /// A test-function name that is not known.
     #[error(

@@ -7,7 +7,11 @@
 //! - eq. 4.3 as printed: `X(k+1) = X(k) + V(k)` (the standard PSO uses `V(k+1)`; erratum 6).
 //!
 //! This crate offers that variant and the standard ones as named [`Variant`] presets, each
-//! citing its source, with an ask–tell core ([`Swarm`]) for the report's online scheme
+//! citing its source (and `pyswarms`, pyswarms 1.3.0's defaults mirrored), with the
+//! boundary and velocity rules of pyswarms ([`Boundary`], [`VelocityHandler`]), the
+//! neighbourhood topologies star, ring, Von Neumann and SPSO-2011's adaptive random
+//! ([`Topology`]), a linearly decreasing inertia ([`Inertia`]) and a restart on stagnation
+//! ([`Restart`]), with an ask–tell core ([`Swarm`]) for the report's online scheme
 //! (particles applied one after another to a live simulation) and a rayon [`minimize`]
 //! driver for independent, parallel evaluations. Every random number comes from one
 //! ChaCha8 stream, drawn in a fixed order inside `tell`, so a seed gives the same result on
@@ -30,16 +34,21 @@ mod bounds;
 mod config;
 mod error;
 pub mod functions;
+mod handlers;
 mod history;
 mod minimize;
+mod motion;
 mod preset;
 mod swarm;
+pub mod topology;
 
-pub use bounds::{Boundary, Bounds, confine};
-pub use config::{Config, Inertia, Stall, UpdateForm, VelocityInit};
+pub use bounds::Bounds;
+pub use config::{Config, Inertia, Restart, Stall, UpdateForm, VelocityInit};
 pub use error::PsoError;
 pub use functions::{Optimum, TestFunction};
+pub use handlers::{Boundary, VelocityHandler, confine, confine_particle};
 pub use history::{History, IterationRecord, Rows};
 pub use minimize::{Outcome, evaluate_parallel, minimize, minimize_with, run, run_with};
 pub use preset::Variant;
 pub use swarm::{StopReason, Swarm};
+pub use topology::Topology;

@@ -28,6 +28,8 @@ pub struct Outcome {
     pub nonfinite_costs: usize,
     /// Coordinates confined at the bounds.
     pub boundary_hits: usize,
+    /// Restarts applied ([`crate::Restart`]).
+    pub restarts: usize,
     /// Why the run stopped.
     pub stop_reason: StopReason,
     /// Per-iteration record.
@@ -89,6 +91,7 @@ where
         evaluations: swarm.evaluations(),
         nonfinite_costs: swarm.nonfinite_costs(),
         boundary_hits: swarm.boundary_hits(),
+        restarts: swarm.restarts(),
         stop_reason: reason,
         history: swarm.take_history(),
     })

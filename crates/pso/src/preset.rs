@@ -7,6 +7,8 @@
 //! | `shi-eberhart` | 0.9 → 0.4 | 2 | 0.5·range (Vmax = Xmax) | standard | clip | Shi & Eberhart 1999 |
 //! | `constriction` | 0.7298 | 1.49618 | none | standard | clip | Clerc & Kennedy 2002 |
 //! | `spso2011` | 1/(2 ln 2) | 0.5 + ln 2 | none | standard | clip, v ← −0.5 v | Clerc 2012 (SPSO-2011) |
+//! | `pyswarms` | 0.7298 | 1.49618 | none | standard | periodic, v0 ~ U(0, 1) | pyswarms 1.3.0 defaults |
+//! | `periodic-restart` | 0.7298 | 1.49618 | none | standard | periodic, restart after 100 | issue 12 |
 //!
 //! The `spso2011` preset takes SPSO-2011's constants, swarm size (40), initial velocities and
 //! confinement, but keeps this crate's global-best topology and per-coordinate random
@@ -31,10 +33,13 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::{Boundary, Config, Inertia, PsoError, UpdateForm, VelocityInit};
+use serde::{Deserialize, Serialize};
+
+use crate::{Boundary, Config, Inertia, PsoError, Restart, Topology, UpdateForm, VelocityInit};
 
 /// A named parameter set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Variant {
     /// The report's: w = 1, c1 = c2 = 2, m = 100, n = 50, clip, eq. 4.3 as printed, no limit.
     Report,
@@ -46,16 +51,24 @@ pub enum Variant {
     Constriction,
     /// SPSO-2011 constants: w = 1/(2 ln 2), c = 0.5 + ln 2, 40 particles, v ← −0.5 v at a bound.
     Spso2011,
+    /// pyswarms 1.3.0's `GlobalBestPSO` defaults with the constriction constants: periodic
+    /// bounds, velocities U(0, 1) at the start, no clamp, star topology.
+    Pyswarms,
+    /// Constriction constants with the periodic boundary and a restart of the worse half of
+    /// the swarm after 100 iterations without improvement (this crate's; issue 12).
+    PeriodicRestart,
 }
 
 impl Variant {
     /// Every preset, in the order of the table above.
-    pub const ALL: [Variant; 5] = [
+    pub const ALL: [Variant; 7] = [
         Variant::Report,
         Variant::KennedyEberhart,
         Variant::ShiEberhart,
         Variant::Constriction,
         Variant::Spso2011,
+        Variant::Pyswarms,
+        Variant::PeriodicRestart,
     ];
 
     /// Command-line name (`report`, `kennedy-eberhart`, …).
@@ -66,6 +79,8 @@ impl Variant {
             Variant::ShiEberhart => "shi-eberhart",
             Variant::Constriction => "constriction",
             Variant::Spso2011 => "spso2011",
+            Variant::Pyswarms => "pyswarms",
+            Variant::PeriodicRestart => "periodic-restart",
         }
     }
 
@@ -83,6 +98,14 @@ impl Variant {
                 "Clerc 2012, hal-00764996; Zambrano-Bigiarini et al. 2013, \
                  doi:10.1109/CEC.2013.6557848"
             }
+            Variant::Pyswarms => {
+                "pyswarms 1.3.0 GlobalBestPSO defaults (single/global_best.py, \
+                 backend/generators.py, backend/handlers.py) with Clerc & Kennedy 2002 constants"
+            }
+            Variant::PeriodicRestart => {
+                "Clerc & Kennedy 2002 constants, pyswarms' periodic boundary, restart on \
+                 stagnation (biped-pso, docs/pso.md)"
+            }
         }
     }
 
@@ -95,6 +118,9 @@ impl Variant {
             c2: 2.0,
             update: UpdateForm::Standard,
             boundary: Boundary::Clip,
+            velocity_handler: None,
+            topology: Topology::Star,
+            restart: None,
             velocity_limit: None,
             velocity_init: VelocityInit::Zero,
             seed: 0,
@@ -143,6 +169,25 @@ impl Variant {
                     ..standard
                 }
             }
+            // pyswarms: bh_strategy "periodic", vh_strategy "unmodified", velocity_clamp
+            // None, generate_velocity U(0, 1); bests updated synchronously after each
+            // evaluation of the whole swarm, as here.
+            Variant::Pyswarms => Config {
+                inertia: Inertia::Constant(0.7298),
+                c1: 1.49618,
+                c2: 1.49618,
+                boundary: Boundary::Periodic,
+                velocity_init: VelocityInit::Absolute { lo: 0.0, hi: 1.0 },
+                ..standard
+            },
+            Variant::PeriodicRestart => Config {
+                inertia: Inertia::Constant(0.7298),
+                c1: 1.49618,
+                c2: 1.49618,
+                boundary: Boundary::Periodic,
+                restart: Some(Restart::after(100)),
+                ..standard
+            },
         }
     }
 }

@@ -6,11 +6,14 @@
 //! 1. replaces each personal best whose cost strictly improved (a NaN or infinite cost counts
 //!    as `+∞`, the worst, and is counted), then the global best (lowest index wins ties);
 //! 2. appends an [`IterationRecord`] and checks the stopping rules (target, stall, budget);
-//! 3. unless stopped, moves every particle: for particle i, coordinate j, in that order,
-//!    draws `r1` then `r2` from the ChaCha8 stream and applies
-//!    `v' = w·v + c1·r1·(p − x) + c2·r2·(g − x)`, clamps `v'` to the velocity limit, moves
-//!    `x ← x + v'` (standard) or `x ← x + v` (eq. 4.3 as printed), stores `v ← v'` and
-//!    confines `x` to the bounds.
+//! 3. unless stopped: re-draws the random topology's links if the global best did not
+//!    improve, finds each particle's neighbourhood best `l` (the global best `g` for the
+//!    star), and moves every particle: for particle i, coordinate j, in that order, draws
+//!    `r1` then `r2` from the ChaCha8 stream and applies
+//!    `v' = w·v + c1·r1·(p − x) + c2·r2·(l − x)`, clamps `v'` to the velocity limit, moves
+//!    `x ← x + v'` (standard) or `x ← x + v` (eq. 4.3 as printed), stores `v ← v'`; a
+//!    particle that left the box is confined by the boundary and velocity rules
+//!    ([`crate::confine_particle`]); finally applies the restart rule, if any.
 //!
 //! Every random number is drawn here, sequentially, never during evaluation: the trajectory
 //! depends only on the seed and on the costs, not on how they were computed.
@@ -18,8 +21,11 @@
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 
-use crate::bounds::confine;
-use crate::{Bounds, Config, History, IterationRecord, PsoError, Rows, UpdateForm, VelocityInit};
+use crate::topology::{draw_random, informants};
+use crate::{
+    Bounds, Config, History, IterationRecord, PsoError, Rows, Topology, VelocityHandler,
+    VelocityInit,
+};
 
 /// Why a swarm stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,31 +49,38 @@ impl std::fmt::Display for StopReason {
 }
 
 /// Uniform f64 in [0, 1) from the top 53 bits of one `u64` draw.
-fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// A particle swarm between an `ask` and a `tell`.
 #[derive(Debug, Clone)]
 pub struct Swarm {
-    bounds: Bounds,
-    config: Config,
-    vmax: Option<Vec<f64>>,
-    rng: ChaCha8Rng,
-    x: Vec<f64>,
-    v: Vec<f64>,
-    pbest_x: Vec<f64>,
-    pbest_cost: Vec<f64>,
-    gbest: usize,
-    gbest_cost: f64,
-    iteration: usize,
-    evaluations: usize,
-    nonfinite: usize,
-    boundary_hits: usize,
-    stall_ref: f64,
-    stall_count: usize,
-    stopped: Option<StopReason>,
-    history: History,
+    pub(crate) bounds: Bounds,
+    pub(crate) config: Config,
+    pub(crate) vmax: Option<Vec<f64>>,
+    pub(crate) vh: VelocityHandler,
+    pub(crate) rng: ChaCha8Rng,
+    pub(crate) x: Vec<f64>,
+    pub(crate) v: Vec<f64>,
+    pub(crate) x0: Vec<f64>,
+    pub(crate) pbest_x: Vec<f64>,
+    pub(crate) pbest_cost: Vec<f64>,
+    pub(crate) gbest: usize,
+    pub(crate) gbest_cost: f64,
+    pub(crate) neighbours: Vec<Vec<usize>>,
+    pub(crate) links: Vec<usize>,
+    pub(crate) lbest: Vec<usize>,
+    pub(crate) iteration: usize,
+    pub(crate) evaluations: usize,
+    pub(crate) nonfinite: usize,
+    pub(crate) boundary_hits: usize,
+    pub(crate) stall_ref: f64,
+    pub(crate) stall_count: usize,
+    pub(crate) stagnant: usize,
+    pub(crate) restarts: usize,
+    pub(crate) stopped: Option<StopReason>,
+    pub(crate) history: History,
 }
 
 impl Swarm {
@@ -125,21 +138,8 @@ impl Swarm {
             x[i * d..(i + 1) * d].copy_from_slice(s.as_ref());
         }
         let mut v = vec![0.0; m * d];
-        match config.velocity_init {
-            VelocityInit::Zero => {}
-            VelocityInit::Uniform(f) => {
-                for (k, vk) in v.iter_mut().enumerate() {
-                    let r = f * bounds.range(k % d);
-                    *vk = -r + 2.0 * r * uniform(&mut rng);
-                }
-            }
-            VelocityInit::TowardsBounds => {
-                for (k, vk) in v.iter_mut().enumerate() {
-                    let j = k % d;
-                    let (a, b) = (bounds.lo()[j] - x[k], bounds.hi()[j] - x[k]);
-                    *vk = a + (b - a) * uniform(&mut rng);
-                }
-            }
+        for (xr, vr) in x.chunks_exact(d).zip(v.chunks_exact_mut(d)) {
+            draw_velocity(config.velocity_init, &bounds, xr, vr, &mut rng);
         }
         let vmax: Option<Vec<f64>> = config
             .velocity_limit
@@ -147,19 +147,31 @@ impl Swarm {
         if let Some(vmax) = &vmax {
             clamp_velocities(&mut v, vmax);
         }
+        let neighbours = config.topology.static_neighbours(m);
+        let mut links = Vec::new();
+        if let Topology::Random { k } = config.topology {
+            draw_random(m, k, &mut links, &mut || uniform(&mut rng));
+        }
         Ok(Swarm {
             pbest_x: x.clone(),
             pbest_cost: vec![f64::INFINITY; m],
             gbest: 0,
             gbest_cost: f64::INFINITY,
+            lbest: (0..m).collect(),
+            neighbours,
+            links,
             iteration: 0,
             evaluations: 0,
             nonfinite: 0,
             boundary_hits: 0,
             stall_ref: f64::INFINITY,
             stall_count: 0,
+            stagnant: 0,
+            restarts: 0,
             stopped: None,
             history: History::default(),
+            vh: config.effective_velocity_handler(),
+            x0: vec![0.0; d],
             bounds,
             config,
             vmax,
@@ -204,12 +216,14 @@ impl Swarm {
                 self.pbest_x[i * d..(i + 1) * d].copy_from_slice(&self.x[i * d..(i + 1) * d]);
             }
         }
+        let before = self.gbest_cost;
         for (i, &c) in self.pbest_cost.iter().enumerate() {
             if c < self.gbest_cost {
                 self.gbest_cost = c;
                 self.gbest = i;
             }
         }
+        let improved = self.gbest_cost < before;
         self.nonfinite += bad;
         self.evaluations += m;
         self.history.records.push(IterationRecord {
@@ -229,7 +243,9 @@ impl Swarm {
         self.iteration += 1;
         self.stopped = self.check_stop();
         if self.stopped.is_none() {
+            self.update_neighbourhood(improved);
             self.step(k);
+            self.apply_restart(improved);
         }
         Ok(self.stopped)
     }
@@ -252,38 +268,6 @@ impl Swarm {
             }
         }
         (self.iteration >= self.config.max_iters).then_some(StopReason::Budget)
-    }
-
-    /// Velocity and position update after iteration `k` (report eq. 4.2–4.3).
-    fn step(&mut self, k: usize) {
-        let d = self.bounds.dim();
-        let w = self.config.inertia.at(k, self.config.max_iters);
-        let (c1, c2) = (self.config.c1, self.config.c2);
-        let g0 = self.gbest * d;
-        for i in 0..self.config.particles {
-            for j in 0..d {
-                let idx = i * d + j;
-                let r1 = uniform(&mut self.rng);
-                let r2 = uniform(&mut self.rng);
-                let (x, v_old) = (self.x[idx], self.v[idx]);
-                let mut v_new = w * v_old
-                    + c1 * r1 * (self.pbest_x[idx] - x)
-                    + c2 * r2 * (self.pbest_x[g0 + j] - x);
-                if let Some(vmax) = &self.vmax {
-                    v_new = v_new.clamp(-vmax[j], vmax[j]);
-                }
-                let mut x_new = x + match self.config.update {
-                    UpdateForm::Standard => v_new,
-                    UpdateForm::Printed => v_old,
-                };
-                let (lo, hi) = (self.bounds.lo()[j], self.bounds.hi()[j]);
-                if confine(self.config.boundary, &mut x_new, &mut v_new, lo, hi) {
-                    self.boundary_hits += 1;
-                }
-                self.x[idx] = x_new;
-                self.v[idx] = v_new;
-            }
-        }
     }
 
     /// Current velocities, one row per particle.
@@ -357,13 +341,60 @@ impl Swarm {
         self.vmax.as_deref()
     }
 
+    /// Restarts applied so far ([`crate::Restart`]).
+    pub fn restarts(&self) -> usize {
+        self.restarts
+    }
+
+    /// Neighbours of each particle (without itself) for the topology in use: empty lists
+    /// for the star, the current informants for `random`.
+    pub fn neighbours(&self) -> Vec<Vec<usize>> {
+        match self.config.topology {
+            Topology::Random { k } => informants(self.config.particles, k, &self.links),
+            _ => self.neighbours.clone(),
+        }
+    }
+
+    /// The particle whose personal best is particle `i`'s social attractor (the global best
+    /// for the star), as of the last `tell`; `None` past the end.
+    pub fn attractor(&self, i: usize) -> Option<usize> {
+        match self.config.topology {
+            Topology::Star => (i < self.lbest.len()).then_some(self.gbest),
+            _ => self.lbest.get(i).copied(),
+        }
+    }
+
     /// Takes the history out, leaving an empty one.
     pub fn take_history(&mut self) -> History {
         std::mem::take(&mut self.history)
     }
 }
 
-fn clamp_velocities(v: &mut [f64], vmax: &[f64]) {
+/// Initial velocity of one particle at `x` (row), drawn per [`VelocityInit`].
+pub(crate) fn draw_velocity(
+    init: VelocityInit,
+    bounds: &Bounds,
+    x: &[f64],
+    v: &mut [f64],
+    rng: &mut ChaCha8Rng,
+) {
+    for (j, vj) in v.iter_mut().enumerate() {
+        *vj = match init {
+            VelocityInit::Zero => 0.0,
+            VelocityInit::Uniform(f) => {
+                let r = f * bounds.range(j);
+                -r + 2.0 * r * uniform(rng)
+            }
+            VelocityInit::TowardsBounds => {
+                let (a, b) = (bounds.lo()[j] - x[j], bounds.hi()[j] - x[j]);
+                a + (b - a) * uniform(rng)
+            }
+            VelocityInit::Absolute { lo, hi } => lo + (hi - lo) * uniform(rng),
+        };
+    }
+}
+
+pub(crate) fn clamp_velocities(v: &mut [f64], vmax: &[f64]) {
     for (k, vk) in v.iter_mut().enumerate() {
         let m = vmax[k % vmax.len()];
         *vk = vk.clamp(-m, m);

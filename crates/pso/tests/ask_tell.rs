@@ -86,14 +86,21 @@ fn printed_form_moves_by_the_old_velocity() {
 
 #[test]
 fn every_boundary_rule_keeps_particles_in_the_box() {
-    for boundary in [
-        Boundary::Clip,
-        Boundary::Reflect,
-        Boundary::ClipResetVelocity,
-    ] {
+    // Every rule, with its own and two other velocity rules, under the report's diverging
+    // constants (positions up to 1e48 and beyond, non-finite ones included).
+    let handlers = [
+        None,
+        Some(biped_pso::VelocityHandler::Zero),
+        Some(biped_pso::VelocityHandler::Adjust),
+    ];
+    for (boundary, velocity_handler) in Boundary::ALL
+        .into_iter()
+        .flat_map(|b| handlers.map(|h| (b, h)))
+    {
         for update in [UpdateForm::Standard, UpdateForm::Printed] {
             let cfg = Config {
                 boundary,
+                velocity_handler,
                 update,
                 ..Variant::Report
                     .config()

@@ -64,6 +64,41 @@ fn bad_configuration() {
             "inertia.end",
         ),
         (
+            // A linear schedule's ends must lie in [0, 1] (w > 1 diverges).
+            Config {
+                inertia: Inertia::Linear {
+                    start: 1.5,
+                    end: 0.4,
+                },
+                ..base.clone()
+            },
+            "inertia.start",
+        ),
+        (
+            Config {
+                inertia: Inertia::Linear {
+                    start: 0.9,
+                    end: -0.1,
+                },
+                ..base.clone()
+            },
+            "inertia.end",
+        ),
+        (
+            Config {
+                velocity_init: VelocityInit::Absolute { lo: 1.0, hi: 0.0 },
+                ..base.clone()
+            },
+            "velocity_init.hi",
+        ),
+        (
+            Config {
+                velocity_handler: Some(biped_pso::VelocityHandler::Invert { z: -1.0 }),
+                ..base.clone()
+            },
+            "velocity_handler.invert.z",
+        ),
+        (
             Config {
                 c1: -1.0,
                 ..base.clone()
@@ -224,4 +259,35 @@ fn bad_names_and_dimensions() {
         TestFunction::Sphere.bounds(0),
         Err(PsoError::FunctionDimension { .. })
     ));
+}
+
+#[test]
+fn inertia_schedules_in_either_direction_are_accepted() {
+    // Shi & Eberhart's 0.9 -> 0.4 (decreasing) and an increasing 0.4 -> 0.9 are both
+    // well-formed schedules.
+    for (start, end) in [(0.9, 0.4), (0.4, 0.9), (1.0, 0.0)] {
+        let cfg = Config {
+            inertia: Inertia::Linear { start, end },
+            ..Variant::Constriction.config()
+        };
+        assert!(cfg.validate().is_ok(), "{start} -> {end}");
+    }
+}
+
+#[test]
+fn configurations_round_trip_through_json() {
+    // serde names match the command line's (kebab-case), so a caller can store one.
+    for v in Variant::ALL {
+        let cfg = v.config();
+        let text = serde_json::to_string(&cfg).expect("serialise");
+        let back: Config = serde_json::from_str(&text).expect("deserialise");
+        assert_eq!(back, cfg, "{v}: {text}");
+    }
+    let text = serde_json::to_string(&Variant::PeriodicRestart.config()).expect("json");
+    assert!(text.contains("\"boundary\":\"periodic\""), "{text}");
+    assert!(text.contains("\"topology\":\"star\""), "{text}");
+    assert_eq!(
+        serde_json::to_string(&Variant::PeriodicRestart).expect("json"),
+        "\"periodic-restart\""
+    );
 }

@@ -77,5 +77,68 @@ fn snapshot(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, window, whole_run, snapshot);
+/// Issue 10: the 10 s balanced free walk with the committed parameters on one core, and
+/// one tuning iteration's rollouts (8 particles × 2 snapshots × 1 s) on 1 and 2 threads.
+fn balanced(c: &mut Criterion) {
+    use biped_sim::balance::{
+        BalanceParams, BalanceSettings, GroundChoice, Quiet, RunOptions, balanced_walker,
+        rollout_cost, run_balanced,
+    };
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/walk/balanced.json"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("json");
+    let params: BalanceParams = serde_json::from_value(v["params"].clone()).expect("params");
+    let robot = biped_model::Robot::default_robot().expect("robot");
+    let w = balanced_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        0.0,
+        params,
+        BalanceSettings::default(),
+    )
+    .expect("walker");
+    let s0 = w.initial_state(0.2);
+    let mut group = c.benchmark_group("balanced");
+    group.sample_size(10);
+    let one = pool(1);
+    group.bench_function("walk_10s_1t", |b| {
+        b.iter(|| {
+            one.install(|| black_box(run_balanced(&w, &s0, &RunOptions::plain(10.0), &mut Quiet)))
+        })
+    });
+    let jobs: Vec<usize> = (0..16).collect();
+    for threads in [1, 2] {
+        let p = pool(threads);
+        group.bench_function(format!("tune_iteration_16x1s_{threads}t"), |b| {
+            b.iter(|| {
+                p.install(|| {
+                    use rayon::prelude::*;
+                    let costs: Vec<f64> = jobs
+                        .par_iter()
+                        .map_init(
+                            || Workspace::new(&w.plant),
+                            |ws, _| {
+                                rollout_cost(
+                                    &w,
+                                    &params,
+                                    ws,
+                                    &s0,
+                                    1.0,
+                                    &[10.0, 1.0, 0.2, 1.0, 1.0, 2.0],
+                                )
+                            },
+                        )
+                        .collect();
+                    black_box(costs)
+                })
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, window, whole_run, snapshot, balanced);
 criterion_main!(benches);

@@ -25,7 +25,9 @@
 //! println!("RMS error right hip: {:.2} deg", out.stats.rms_error_rad()[0].to_degrees());
 //! # Ok::<(), biped_sim::SimError>(())
 //! ```
+#![recursion_limit = "256"]
 
+pub mod balance;
 mod error;
 pub mod fall;
 mod ground;

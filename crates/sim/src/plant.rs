@@ -31,6 +31,8 @@ pub enum Mode {
     Report,
     /// The trunk held on the reference path by residual spring-dampers (erratum 10).
     Supported,
+    /// Free trunk, joint torques from the balance controller (issue 10, [`crate::balance`]).
+    Balanced,
 }
 
 impl Mode {
@@ -39,6 +41,7 @@ impl Mode {
         match self {
             Mode::Report => "report",
             Mode::Supported => "supported",
+            Mode::Balanced => "balanced",
         }
     }
 }
@@ -208,6 +211,11 @@ impl Plant {
         self.integ.dt()
     }
 
+    /// The integrator (method, step, energy limit).
+    pub fn integrator(&self) -> &Integrator {
+        &self.integ
+    }
+
     /// A state at time `t` with q, q̇ given, the controller memory consistent with them.
     pub fn state_at(&self, t: f64, q: [f64; 9], qd: [f64; 9], steps: u64) -> SimState {
         let mut s = SimState {
@@ -263,7 +271,7 @@ impl Plant {
         }
         let t = s.dyn_state.t;
         let residual = match cfg.mode {
-            Mode::Report => [0.0; 3],
+            Mode::Report | Mode::Balanced => [0.0; 3],
             Mode::Supported => {
                 let (b, bd) = self.target.trunk(t);
                 residual_force(

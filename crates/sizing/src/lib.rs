@@ -18,32 +18,56 @@
 
 pub mod error;
 pub mod human;
+pub mod human3;
+pub mod inertia3;
 pub mod inverse;
 mod joints;
 pub mod lumbar;
+pub mod motion_file;
 pub mod motor;
 pub mod osim;
 pub mod pipeline;
 pub mod prepare;
+pub mod rnea3;
 pub mod robot;
+pub mod robot3;
 pub mod scale;
+pub mod spatial;
 pub mod spline;
 pub mod stats;
+pub mod stats3;
 pub mod structure;
 pub mod summary;
+pub mod torque_check;
+pub mod tree_osim;
+pub mod tree_robot;
 
 pub use error::SizingError;
 pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, TrunkParts};
+pub use human3::{Human3Id, Human3Inputs, human3_inverse_dynamics, run_human3};
+pub use inertia3::{merge3, segment_inertias_3d};
 pub use inverse::{
     FootLoad2, Loads, Motion, add_foot_load, inverse_dynamics_series, inverse_dynamics_with_loads,
 };
-pub use motor::{Catalogue, Choice, DEFAULT_SAFETY_FACTOR, Demand, Motor, choose_motor};
+pub use motion_file::{RESIDUAL_COLUMNS, RobotMotion, TORQUE_JOINTS, angle_columns};
+pub use motor::{
+    Catalogue, Choice, DEFAULT_SAFETY_FACTOR, Demand, LegMotors, Motor, choose_leg_motors,
+    choose_motor, choose_motor_or_report,
+};
 pub use osim::{AxisFunction, OsimBody, OsimFrame, OsimJoint, OsimModel, TransformAxis};
 pub use pipeline::{HumanId, HumanInputs, foot_mapping, human_inverse_dynamics, run_human};
 pub use prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
+pub use rnea3::{
+    Frame3, Inertia3, Iso, JointKind, Tree, TreeData, Wrench3, energies3, kinematics3, rnea3,
+};
 pub use robot::{RobotRecord, embedded_record, scale_human_record};
+pub use robot3::{Robot3Record, scale_human3_to_robot};
 pub use scale::scale_body;
 pub use spline::SimmSpline;
 pub use stats::{JOINT_NAMES, JointStats, joint_stats, residual_peaks};
+pub use stats3::{JOINTS3, Sizing3, series_stats, size_robot3};
 pub use structure::{BracketMargin, PROOF_STRENGTH_316_MPA, bracket_margin};
 pub use summary::{Fea, Sizing, SizingOptions, size_robot};
+pub use torque_check::{Diff, TorqueCheck, torque_check};
+pub use tree_osim::{body_frame, tree_from_osim};
+pub use tree_robot::{BASE3, LEG3, planar_tree, robot_tree3, segment_inertia, tree_from_dh};

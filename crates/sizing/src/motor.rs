@@ -4,8 +4,12 @@
 //! ≈ 70 N·m with margin → 100 N·m; default SF = 1.4 = 100 / 70) whose torque–speed
 //! envelope covers every (τ, ω) point of the gait. The envelope is the straight
 //! DC-motor line from (0, peak) to (no-load speed, 0): `τ_avail(ω) = peak · (1 − |ω|/ω₀)`;
-//! a point is covered when `|τ| ≤ τ_avail(|ω|)`. The continuous check `RMS τ ≤ rated` is
-//! reported beside the choice.
+//! a point is covered when `|τ| ≤ τ_avail(|ω|)`. The continuous (thermal) check
+//! `RMS τ ≤ rated` is reported beside the choice. Entries flagged `example` (not from a
+//! datasheet) are ignored whenever the catalogue holds datasheet entries.
+//! [`choose_leg_motors`] picks a motor for every motor of one leg (hip flexion, abduction,
+//! rotation, knee, the two ankle-pitch motors in series, each carrying a share of the ankle
+//! torque) and totals their mass.
 
 use serde::{Deserialize, Serialize};
 
@@ -27,13 +31,19 @@ pub struct Motor {
     pub peak_nm: f64,
     /// Continuous (rated) output torque, N·m.
     pub rated_nm: f64,
+    /// Output speed at the rated torque, rad/s (if the datasheet gives it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rated_speed_rad_s: Option<f64>,
     /// No-load output speed, rad/s.
     pub no_load_speed_rad_s: f64,
     /// Mass, kg.
     #[serde(default)]
     pub mass_kg: Option<f64>,
-    /// Where the numbers come from, or "example".
+    /// Where the numbers come from (document, table, row), or "example".
     pub source: String,
+    /// True for an entry that is not from a datasheet.
+    #[serde(default)]
+    pub example: bool,
 }
 
 impl Motor {
@@ -82,6 +92,25 @@ impl Catalogue {
                     ));
                 }
             }
+            if let Some(w) = m.rated_speed_rad_s
+                && !(w.is_finite() && w > 0.0 && w <= m.no_load_speed_rad_s)
+            {
+                return Err(SizingError::invalid(
+                    format!("{origin}: motors[{i}].rated_speed_rad_s"),
+                    format!(
+                        "must be > 0 and ≤ the no-load speed {} rad/s, got {w}",
+                        m.no_load_speed_rad_s
+                    ),
+                ));
+            }
+            if let Some(w) = m.mass_kg
+                && !(w.is_finite() && w > 0.0)
+            {
+                return Err(SizingError::invalid(
+                    format!("{origin}: motors[{i}].mass_kg"),
+                    format!("must be finite and > 0, got {w}"),
+                ));
+            }
             if m.rated_nm > m.peak_nm {
                 return Err(SizingError::invalid(
                     format!("{origin}: motors[{i}].rated_nm"),
@@ -122,6 +151,16 @@ pub struct Choice {
     pub envelope_margin: f64,
     /// RMS τ ≤ rated torque.
     pub continuous_ok: bool,
+    /// Demanded RMS torque, N·m.
+    pub rms_nm: f64,
+    /// The motor's rated (continuous) torque, N·m.
+    pub rated_nm: f64,
+    /// The motor's mass, kg (None if the catalogue has none).
+    pub mass_kg: Option<f64>,
+    /// Whether the chosen entry is an example (not a datasheet).
+    pub example: bool,
+    /// Whether a catalogue motor covers the demand (false: `motor` says what is missing).
+    pub covered: bool,
 }
 
 /// The smallest motor covering `demand` with safety factor `sf` (rule in the module header).
@@ -133,7 +172,12 @@ pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice,
         ));
     }
     let required = sf * demand.peak_nm;
-    let mut sorted: Vec<&Motor> = cat.motors.iter().collect();
+    let datasheet = cat.motors.iter().any(|m| !m.example);
+    let mut sorted: Vec<&Motor> = cat
+        .motors
+        .iter()
+        .filter(|m| !(datasheet && m.example))
+        .collect();
     sorted.sort_by(|a, b| a.peak_nm.total_cmp(&b.peak_nm));
     for m in sorted {
         if m.peak_nm < required {
@@ -158,6 +202,11 @@ pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice,
                 required_nm: required,
                 envelope_margin: margin,
                 continuous_ok: demand.rms_nm <= m.rated_nm,
+                rms_nm: demand.rms_nm,
+                rated_nm: m.rated_nm,
+                mass_kg: m.mass_kg,
+                example: m.example,
+                covered: true,
             });
         }
     }
@@ -166,7 +215,85 @@ pub fn choose_motor(cat: &Catalogue, demand: &Demand, sf: f64) -> Result<Choice,
         needed_nm: required,
         peak_nm: demand.peak_nm,
         safety: sf,
-        largest_nm: cat.motors.iter().map(|m| m.peak_nm).fold(0.0, f64::max),
+        largest_nm: sorted_peak(cat, datasheet),
+    })
+}
+
+fn sorted_peak(cat: &Catalogue, datasheet: bool) -> f64 {
+    cat.motors
+        .iter()
+        .filter(|m| !(datasheet && m.example))
+        .map(|m| m.peak_nm)
+        .fold(0.0, f64::max)
+}
+
+/// [`choose_motor`], but a demand no catalogue motor covers is a result, not an error: a
+/// [`Choice`] with `covered = false` whose `motor` names the need (an engineer sizing a
+/// demanding motion wants that answer, not a failed run).
+pub fn choose_motor_or_report(
+    cat: &Catalogue,
+    demand: &Demand,
+    sf: f64,
+) -> Result<Choice, SizingError> {
+    match choose_motor(cat, demand, sf) {
+        Err(SizingError::NoMotor {
+            joint,
+            needed_nm,
+            largest_nm,
+            ..
+        }) => Ok(Choice {
+            joint,
+            motor: format!(
+                "none in the catalogue (needs {needed_nm:.1} N·m peak with its torque–speed points; largest {largest_nm:.1} N·m)"
+            ),
+            motor_peak_nm: 0.0,
+            required_nm: needed_nm,
+            envelope_margin: 0.0,
+            continuous_ok: false,
+            rms_nm: demand.rms_nm,
+            rated_nm: 0.0,
+            mass_kg: None,
+            example: false,
+            covered: false,
+        }),
+        other => other,
+    }
+}
+
+/// The motors of one leg with their total mass.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LegMotors {
+    /// One choice per motor, in the order of the demands.
+    pub choices: Vec<Choice>,
+    /// Sum of the chosen motors' masses for one leg, kg (motors without mass count 0).
+    pub mass_per_leg_kg: f64,
+    /// Both legs, kg.
+    pub mass_both_legs_kg: f64,
+    /// Names of motors whose mass the catalogue does not give.
+    pub missing_mass: Vec<String>,
+}
+
+/// A motor for every demand of one leg (each demand one motor; the caller splits the ankle
+/// pitch torque into its two motors' shares) and the motor mass of both legs.
+pub fn choose_leg_motors(
+    cat: &Catalogue,
+    demands: &[Demand],
+    sf: f64,
+) -> Result<LegMotors, SizingError> {
+    let choices = demands
+        .iter()
+        .map(|d| choose_motor_or_report(cat, d, sf))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mass: f64 = choices.iter().filter_map(|c| c.mass_kg).sum();
+    Ok(LegMotors {
+        missing_mass: choices
+            .iter()
+            .filter(|c| c.mass_kg.is_none())
+            .map(|c| c.motor.clone())
+            .collect(),
+        mass_per_leg_kg: mass,
+        mass_both_legs_kg: 2.0 * mass,
+        choices,
     })
 }
 
@@ -184,23 +311,57 @@ mod tests {
         }
     }
 
+    fn examples_only() -> Catalogue {
+        let mut cat = Catalogue::default_catalogue().unwrap();
+        cat.motors.retain(|m| m.example);
+        cat
+    }
+
     #[test]
     fn report_knee_70_gives_100() {
-        // Report §1.3: knee ≈ 70 N·m, SF 1.4 → 98 N·m → the 100 N·m motor.
-        let cat = Catalogue::default_catalogue().unwrap();
+        // Report §1.3: knee ≈ 70 N·m, SF 1.4 → 98 N·m → the 100 N·m (example) motor.
+        let cat = examples_only();
         let c = choose_motor(&cat, &demand(70.0, 2.0), DEFAULT_SAFETY_FACTOR).unwrap();
         assert_eq!(c.motor_peak_nm, 100.0);
         // 72 N·m × 1.4 = 100.8 > 100: the next size up.
         let c = choose_motor(&cat, &demand(72.0, 2.0), DEFAULT_SAFETY_FACTOR).unwrap();
         assert_eq!(c.motor_peak_nm, 150.0);
+        // With the datasheet entries the examples are ignored: 98 N·m → the 120 N·m
+        // DM-J10010L-2EC (Seeed wiki table: peak 120 N·m).
+        let c = choose_motor(
+            &Catalogue::default_catalogue().unwrap(),
+            &demand(70.0, 2.0),
+            DEFAULT_SAFETY_FACTOR,
+        )
+        .unwrap();
+        assert_eq!((c.motor_peak_nm, c.example), (120.0, false));
+        assert_eq!(c.mass_kg, Some(1.375));
     }
 
     #[test]
     fn speed_envelope_can_force_a_bigger_motor() {
         // 100 N·m motor, ω0 = 18 rad/s: at 16 rad/s only 11.1 N·m are available < 35 N·m.
-        let cat = Catalogue::default_catalogue().unwrap();
+        let cat = examples_only();
         let c = choose_motor(&cat, &demand(70.0, 16.0), DEFAULT_SAFETY_FACTOR);
         assert!(matches!(c, Err(SizingError::NoMotor { .. })) || c.unwrap().motor_peak_nm > 100.0);
+        // DM-J10010L: 200 rpm = 20.94 rad/s no-load; at 16 rad/s 120·(1 − 16/20.94) = 28.3 N·m
+        // < 35 N·m, so the 150 N·m J10010 (15.7 rad/s no-load) cannot either: no motor.
+        let c = choose_motor(
+            &Catalogue::default_catalogue().unwrap(),
+            &demand(70.0, 16.0),
+            DEFAULT_SAFETY_FACTOR,
+        );
+        assert!(matches!(c, Err(SizingError::NoMotor { .. })), "{c:?}");
+    }
+
+    #[test]
+    fn leg_motors_total_mass() {
+        // Six motors of 4 N·m peak demand each: the smallest datasheet motor with ≥ 5.6 N·m
+        // is the 11 N·m DM-J6006 (0.335 kg): 6 × 0.335 = 2.01 kg per leg.
+        let d: Vec<Demand> = (0..6).map(|_| demand(4.0, 1.0)).collect();
+        let l = choose_leg_motors(&Catalogue::default_catalogue().unwrap(), &d, 1.4).unwrap();
+        assert!((l.mass_per_leg_kg - 2.01).abs() < 1e-12);
+        assert!((l.mass_both_legs_kg - 4.02).abs() < 1e-12);
     }
 
     #[test]

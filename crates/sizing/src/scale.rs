@@ -1,5 +1,5 @@
 //! Geometric scaling of a body description (report §1.3: the robot as a scaled human):
-//! lengths × l = H_new / H_old, masses × k = m_new / m_old, sagittal inertias × k·l²
+//! lengths × l = H_new / H_old, masses × k = m_new / m_old, inertias (sagittal and 3-D) × k·l²
 //! (same shape, same density distribution). `fixtures/robot.json` is subject01 scaled by
 //! l = 1.28 / 1.8034, k = 60 / 72.6 (checked in `tests/osim.rs`).
 
@@ -24,6 +24,7 @@ pub fn scale_body(robot: &Robot, height_m: f64, mass_kg: f64) -> Result<Robot, S
         com_m: [s.com_m[0] * l, s.com_m[1] * l],
         inertia_kgm2: s.inertia_kgm2 * k * l * l,
         length_m: s.length_m.map(|v| v * l),
+        inertia_3d_kgm2: s.inertia_3d_kgm2.map(|i| i.map(|v| v * k * l * l)),
     };
     let mut out = robot.clone();
     let s = &robot.segments;

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::error::SizingError;
 use crate::inverse::inverse_dynamics_series;
-use crate::motor::{Catalogue, Choice, Demand, choose_motor};
+use crate::motor::{Catalogue, Choice, Demand, choose_motor_or_report};
 use crate::robot::RobotRecord;
 use crate::stats::{JointStats, joint_stats, residual_peaks};
 use crate::structure::{BracketMargin, bracket_margin};
@@ -108,7 +108,7 @@ pub fn size_robot(
     ];
     let choices = demands
         .iter()
-        .map(|d| choose_motor(&opt.catalogue, d, opt.safety_factor))
+        .map(|d| choose_motor_or_report(&opt.catalogue, d, opt.safety_factor))
         .collect::<Result<Vec<_>, _>>()?;
     let all = Demand {
         joint: "all driven joints".into(),
@@ -119,7 +119,7 @@ pub fn size_robot(
             .flat_map(|d| d.points.iter().copied())
             .collect(),
     };
-    let robot_motor = choose_motor(&opt.catalogue, &all, opt.safety_factor)?;
+    let robot_motor = choose_motor_or_report(&opt.catalogue, &all, opt.safety_factor)?;
     let hip_peak = joints[0].peak_nm.max(joints[3].peak_nm);
     let knee_peak = joints[1].peak_nm.max(joints[4].peak_nm);
     Ok(Sizing {

@@ -1,0 +1,88 @@
+//! Motor sizing (report §1.3–1.4, biped-sizing's `size_robot`): inverse dynamics
+//! τ = D q̈ + C q̇ + G − J_GRFᵀ F_ext of the robot walking the embedded gait fixture (the
+//! subject01 mean stride scaled to the robot, as `cargo xtask sizing` without `--ik`), the
+//! per-joint statistics, the motor choice and the bracket stress scaled from the report's FEA.
+
+use std::path::PathBuf;
+
+use biped_sizing::{
+    Catalogue, DEFAULT_SAFETY_FACTOR, Fea, SizingOptions, embedded_record, size_robot,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::robot::{Robot, robot_or_default};
+use crate::{IntoPy, to_numpy, value_error};
+
+/// The report's FEA numbers (fixtures/report_numbers.json, `fea.*`), embedded.
+const REPORT_NUMBERS: &str = include_str!("../../../fixtures/report_numbers.json");
+
+fn report_fea() -> PyResult<Fea> {
+    let v: Vec<serde_json::Value> =
+        serde_json::from_str(REPORT_NUMBERS).map_err(|e| value_error(e.to_string()))?;
+    let get = |id: &str| {
+        v.iter()
+            .find(|n| n["id"] == id)
+            .and_then(|n| n["value"].as_f64())
+            .ok_or_else(|| value_error(format!("report_numbers.json lacks {id}")))
+    };
+    Ok(Fea {
+        torque_nm: get("fea.torque_nm")?,
+        hip_stress_mpa: get("fea.hip_stress_mpa")?,
+        knee_stress_mpa: get("fea.knee_stress_mpa")?,
+    })
+}
+
+/// Sizes the motors of `robot` (default: the default robot) walking the embedded gait
+/// fixture resampled at `sample_hz` over `strides` strides. Returns biped-sizing's `Sizing`
+/// as a dict (`joints` with peak/RMS torque, speed, power per joint; `choices` per joint
+/// group; `robot_motor`; `hip_bracket`, `knee_bracket`; `residual_peaks`;
+/// `ankle_per_motor_nm`), plus `time` (n,) and `generalised` (n, 9): the inverse-dynamics
+/// generalised forces in the report's order.
+#[pyfunction]
+#[pyo3(signature = (robot = None, *, safety_factor = DEFAULT_SAFETY_FACTOR, motors = None, ankle_share = 0.5, sample_hz = 200.0, strides = 3))]
+fn sizing<'py>(
+    py: Python<'py>,
+    robot: Option<&Robot>,
+    safety_factor: f64,
+    motors: Option<PathBuf>,
+    ankle_share: f64,
+    sample_hz: f64,
+    strides: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let r = robot_or_default(robot)?;
+    let catalogue = match &motors {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).py()?;
+            Catalogue::from_json_str(&text, &p.display().to_string()).py()?
+        }
+        None => Catalogue::default_catalogue().py()?,
+    };
+    let opt = SizingOptions {
+        safety_factor,
+        ankle_share,
+        catalogue,
+        fea: report_fea()?,
+    };
+    let (s, time) = py
+        .detach(|| -> Result<_, biped_sizing::SizingError> {
+            let rec = embedded_record(&r.robot, sample_hz, strides)?;
+            let s = size_robot(&r.robot, &rec, &opt)?;
+            Ok((s, rec.motion.time.clone()))
+        })
+        .py()?;
+    let v = serde_json::to_value(&s).map_err(|e| value_error(e.to_string()))?;
+    let d = crate::json_to_py(py, &v)?.cast_into::<PyDict>()?;
+    let n = s.generalised.len();
+    let flat: Vec<f64> = s.generalised.iter().flatten().copied().collect();
+    d.set_item("generalised", to_numpy(py, flat, &[n, 9])?)?;
+    d.set_item("time", to_numpy(py, time.clone(), &[time.len()])?)?;
+    d.set_item("safety_factor", safety_factor)?;
+    Ok(d)
+}
+
+/// Adds the function to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(sizing, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,33 @@
+//! # The balanced free walk (issue 10)
+//!
+//! The robot walks with no support: only gravity, the four contact spheres and the six joint
+//! torques act on it. The controller ([`control`]) tracks the scaled human reference,
+//! phase-locked to the robot's heel strikes, by computed torque with the measured foot
+//! forces ([`alloc`], within the motor limits), holds the trunk in the world frame through
+//! the stance hip and places the swing foot by SIMBICON's feedback law. Its seventeen
+//! parameters ([`params`]) are tuned by the project's swarm from snapshots ([`tune`]).
+
+// Index loops over joints and coordinates read like the equations they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod alloc;
+pub mod control;
+pub mod params;
+pub mod push;
+pub mod record;
+pub mod run;
+pub mod setup;
+pub mod summary;
+pub mod tune;
+pub mod walk;
+
+pub use alloc::{AllocInput, AllocOutput, allocate_torques};
+pub use control::{BalanceStep, External, Walker, WalkerState};
+pub use params::{BalanceParams, BalanceSettings, NPARAM, PARAM_BOUNDS, PARAM_NAMES};
+pub use push::{PushProtocol, PushResult, push_moment, push_test};
+pub use record::BalanceRecorder;
+pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
+pub use setup::{GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness};
+pub use summary::{BALANCED_JSON, committed_params, summary_json};
+pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_pushed, tune};
+pub use walk::{SensorNoise, run_balanced, run_balanced_with};

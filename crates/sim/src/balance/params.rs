@@ -1,0 +1,266 @@
+//! The balanced walk's parameters: the vector the swarm tunes ([`BalanceParams`]: twelve
+//! joint gains and five balance parameters) and the fixed settings ([`BalanceSettings`]).
+//!
+//! Joint gains are *acceleration* gains of the computed-torque law (module
+//! [`crate::balance::control`]): q̈_d = q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇), kp in
+//! 1/s², kd in 1/s; the torque follows from the model (ω = √kp is the closed-loop natural
+//! frequency). The trunk pitch has its own pair; the swing-foot placement feedback is
+//! SIMBICON's θ_d = θ_d0 + c_d·d + c_v·v (Yin et al. 2007), here on the deviations of the
+//! COM position d (from the stance ankle) and velocity v from their reference values; the
+//! lean is an offset on the trunk-pitch target (SIMBICON's speed knob).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+use crate::pd::{JOINT_NAMES, NJOINT};
+
+/// Number of tuned parameters.
+pub const NPARAM: usize = 2 * NJOINT + 6;
+
+/// Names of the tuned parameters, in vector order.
+pub const PARAM_NAMES: [&str; NPARAM] = [
+    "kp_right_hip",
+    "kp_right_knee",
+    "kp_right_ankle",
+    "kp_left_hip",
+    "kp_left_knee",
+    "kp_left_ankle",
+    "kd_right_hip",
+    "kd_right_knee",
+    "kd_right_ankle",
+    "kd_left_hip",
+    "kd_left_knee",
+    "kd_left_ankle",
+    "trunk_kp",
+    "trunk_kd",
+    "c_d",
+    "c_v",
+    "lean_rad",
+    "foot_gain",
+];
+
+/// Search box of each parameter (the swarm's bounds), in vector order.
+pub const PARAM_BOUNDS: [(f64, f64); NPARAM] = [
+    (25.0, 2500.0),
+    (25.0, 2500.0),
+    (25.0, 2500.0),
+    (25.0, 2500.0),
+    (25.0, 2500.0),
+    (25.0, 2500.0),
+    (2.0, 100.0),
+    (2.0, 100.0),
+    (2.0, 100.0),
+    (2.0, 100.0),
+    (2.0, 100.0),
+    (2.0, 100.0),
+    (25.0, 2500.0),
+    (2.0, 100.0),
+    (-1.5, 1.5),
+    (-1.0, 1.0),
+    (-0.08, 0.08),
+    (0.0, 1.5),
+];
+
+/// The tuned vector.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BalanceParams {
+    /// Joint stiffness (acceleration gain), 1/s², report joint order.
+    pub kp: [f64; NJOINT],
+    /// Joint damping (acceleration gain), 1/s, report joint order.
+    pub kd: [f64; NJOINT],
+    /// Trunk-pitch stiffness, 1/s².
+    pub trunk_kp: f64,
+    /// Trunk-pitch damping, 1/s.
+    pub trunk_kd: f64,
+    /// Foot placement: swing-thigh target per metre of COM position error, rad/m.
+    pub c_d: f64,
+    /// Foot placement: swing-thigh target per m/s of COM velocity error, rad·s/m.
+    pub c_v: f64,
+    /// Trunk lean added to the reference pitch, rad (negative = forward).
+    pub lean_rad: f64,
+    /// Stance-foot orientation feedback: the stance ankle's target moves by this much per
+    /// radian of the foot's world-angle error (keeps the foot on its reference rollover).
+    pub foot_gain: f64,
+}
+
+impl Default for BalanceParams {
+    /// A hand-set start (ω = 20 rad/s, ζ = 1 on the joints; ω = 15 rad/s on the trunk;
+    /// SIMBICON-like placement gains), the swarm's first particle.
+    fn default() -> Self {
+        BalanceParams {
+            kp: [400.0; NJOINT],
+            kd: [40.0; NJOINT],
+            trunk_kp: 225.0,
+            trunk_kd: 30.0,
+            c_d: 0.5,
+            c_v: 0.2,
+            lean_rad: 0.0,
+            foot_gain: 0.5,
+        }
+    }
+}
+
+impl BalanceParams {
+    /// The vector form, in [`PARAM_NAMES`] order.
+    pub fn to_array(&self) -> [f64; NPARAM] {
+        let mut v = [0.0; NPARAM];
+        v[..NJOINT].copy_from_slice(&self.kp);
+        v[NJOINT..2 * NJOINT].copy_from_slice(&self.kd);
+        v[12] = self.trunk_kp;
+        v[13] = self.trunk_kd;
+        v[14] = self.c_d;
+        v[15] = self.c_v;
+        v[16] = self.lean_rad;
+        v[17] = self.foot_gain;
+        v
+    }
+
+    /// From the vector form (length [`NPARAM`]), validated.
+    pub fn from_slice(x: &[f64]) -> Result<Self, SimError> {
+        if x.len() != NPARAM {
+            return Err(SimError::WrongLength {
+                what: "balance parameters",
+                got: x.len(),
+                expected: NPARAM,
+            });
+        }
+        let mut kp = [0.0; NJOINT];
+        let mut kd = [0.0; NJOINT];
+        kp.copy_from_slice(&x[..NJOINT]);
+        kd.copy_from_slice(&x[NJOINT..2 * NJOINT]);
+        let p = BalanceParams {
+            kp,
+            kd,
+            trunk_kp: x[12],
+            trunk_kd: x[13],
+            c_d: x[14],
+            c_v: x[15],
+            lean_rad: x[16],
+            foot_gain: x[17],
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Every value finite; gains ≥ 0; lean within ±0.5 rad.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let v = self.to_array();
+        for (i, x) in v.iter().enumerate() {
+            let ok = x.is_finite()
+                && match i {
+                    0..=13 | 17 => *x >= 0.0,
+                    16 => x.abs() <= 0.5,
+                    _ => x.abs() <= 10.0,
+                };
+            if !ok {
+                let name = if i < 2 * NJOINT {
+                    format!("{} ({})", PARAM_NAMES[i], JOINT_NAMES[i % NJOINT])
+                } else {
+                    PARAM_NAMES[i].to_string()
+                };
+                return Err(SimError::BadSetting {
+                    field: format!("balance.{name}"),
+                    message: format!(
+                        "must be finite{}, got {x}",
+                        match i {
+                            0..=13 | 17 => " and >= 0",
+                            16 => " with |lean| <= 0.5 rad",
+                            _ => " with magnitude <= 10",
+                        }
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Fixed settings of the balanced controller (not tuned).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceSettings {
+    /// Torque limit per joint, N·m (report: 100 N·m motors).
+    pub torque_limit_nm: [f64; NJOINT],
+    /// Foot load that counts as a heel strike, N.
+    pub strike_load_n: f64,
+    /// Shortest time between two heel strikes (a step), as a fraction of the stride time.
+    pub min_step_fraction: f64,
+    /// Time constant over which a re-phasing is spread, s.
+    pub phase_blend_s: f64,
+    /// Toe-off phase of the reference (subject01: stance 63.8 % right / 63.1 % left,
+    /// `fixtures/gait/mean_stride.sto` header); placement feedback acts after it.
+    pub toe_off_phase: f64,
+    /// A swing foot's contact counts as its heel strike only from this phase of its own
+    /// stride on (earlier touches are scuffs: the swing goes on).
+    pub strike_window_phase: f64,
+    /// When the reference reaches a heel strike before the foot lands, the clock waits for
+    /// the contact up to this long, s.
+    pub max_wait_s: f64,
+    /// Time constant of the first-order filter on the measured foot forces the controller
+    /// uses, s (a force-sensor filter; 0 = the raw force of the step).
+    pub force_filter_s: f64,
+    /// Time constant of the first-order filter on the torque of an ankle whose foot is on
+    /// the ground, s (0 = computed torque there too). A foot of 3.5e-3 kg·m² on a stiff
+    /// ground makes the computed-torque loop through the contact chatter at the step rate;
+    /// the loaded ankles instead apply their low-passed computed torque, and the other joints
+    /// are solved with that torque known.
+    pub ankle_filter_s: f64,
+}
+
+impl Default for BalanceSettings {
+    fn default() -> Self {
+        BalanceSettings {
+            torque_limit_nm: [crate::pd::DEFAULT_TORQUE_LIMIT_NM; NJOINT],
+            strike_load_n: 30.0,
+            min_step_fraction: 0.3,
+            phase_blend_s: 0.1,
+            toe_off_phase: 0.635,
+            strike_window_phase: 0.8,
+            max_wait_s: 0.15,
+            force_filter_s: 0.0,
+            ankle_filter_s: 0.0,
+        }
+    }
+}
+
+impl BalanceSettings {
+    /// Checks every value.
+    pub fn validate(&self) -> Result<(), SimError> {
+        for (i, l) in self.torque_limit_nm.iter().enumerate() {
+            if !(l.is_finite() && *l > 0.0) {
+                return Err(SimError::BadSetting {
+                    field: format!("torque_limit_nm[{i}] ({})", JOINT_NAMES[i]),
+                    message: format!("must be a finite number > 0 N·m, got {l}"),
+                });
+            }
+        }
+        for (field, v, lo, hi) in [
+            ("balance.strike_load_n", self.strike_load_n, 0.0, 1e4),
+            (
+                "balance.min_step_fraction",
+                self.min_step_fraction,
+                0.0,
+                0.5,
+            ),
+            ("balance.phase_blend_s", self.phase_blend_s, 1e-4, 1.0),
+            ("balance.toe_off_phase", self.toe_off_phase, 0.3, 0.9),
+            (
+                "balance.strike_window_phase",
+                self.strike_window_phase,
+                0.3,
+                1.0,
+            ),
+            ("balance.max_wait_s", self.max_wait_s, -1e-12, 1.0),
+            ("balance.force_filter_s", self.force_filter_s, -1e-12, 0.1),
+            ("balance.ankle_filter_s", self.ankle_filter_s, -1e-12, 0.1),
+        ] {
+            if !(v.is_finite() && v > lo && v <= hi) {
+                return Err(SimError::BadSetting {
+                    field: field.into(),
+                    message: format!("must be in ({lo}, {hi}], got {v}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,231 @@
+//! Tuning the balanced walk with the project's swarm (report §4.1, in a form that works):
+//! every particle is rolled out from the *same* snapshot over the same window, in parallel
+//! (one [`Workspace`] per rollout), costs collected in particle order, so a seed gives the
+//! same parameters for any number of threads.
+//!
+//! Cost of one rollout of length W from a snapshot (lower is better):
+//! J = mean_t [ α‖e‖ + β‖ė‖ ] (eq. 4.4, α = 1, β = 0.1, rad)
+//!   + w_fall · (1 − t_fall / W)            (falls and divergences; 0 if it survives)
+//!   + w_speed · |v̄ − v_ref| / v_ref        (mean hip speed over the window)
+//!   + w_effort · mean_t Σ_j (τ_j / τ_max,j)² / 6
+//!   + w_limit · share of steps with a joint held at its limit
+//!   + w_stride · |T̄_stride − T_ref| / T_ref    (robot strides after the first second)
+//!   + w_pitch · RMS(pitch − pitch_ref)          (rad).
+//!
+//! The snapshots: the start state, and the state the warm start reaches after one window
+//! (so a particle is judged on starting and on walking on); optionally the second snapshot
+//! again with each of `pushes_n` applied for 0.1 s (recovery). A particle's cost is the mean
+//! over these scenarios.
+
+use rayon::prelude::*;
+
+use crate::balance::control::{Walker, WalkerState};
+use crate::balance::params::{BalanceParams, NPARAM, PARAM_BOUNDS};
+use crate::balance::run::{Quiet, RunOptions};
+use crate::balance::walk::run_balanced_with;
+use crate::error::SimError;
+use crate::plant::Workspace;
+
+/// Settings of a tuning run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneConfig {
+    /// Swarm size.
+    pub particles: usize,
+    /// Iterations.
+    pub iterations: usize,
+    /// Seed of the swarm.
+    pub seed: u64,
+    /// Rollout window, s.
+    pub window_s: f64,
+    /// Weights (fall, speed, effort, limit, stride time, trunk pitch).
+    pub weights: [f64; 6],
+    /// Parameters of the first particle (warm start).
+    pub start: BalanceParams,
+    /// Start phase of the walk.
+    pub phase0: f64,
+    /// Horizontal pushes (N, 0.1 s at the window start) also rolled out from the second
+    /// snapshot, so that the swarm also judges recovery (empty: none).
+    pub pushes_n: Vec<f64>,
+    /// The swarm's preset (default: Clerc–Kennedy constriction; see docs/pso.md).
+    pub variant: biped_pso::Variant,
+}
+
+impl TuneConfig {
+    /// The default budget: 32 particles × 30 iterations, 6 s windows from two snapshots and
+    /// the second one pushed ±200 N for 0.1 s (four scenarios per particle).
+    pub fn standard(seed: u64) -> Self {
+        TuneConfig {
+            particles: 32,
+            iterations: 30,
+            seed,
+            window_s: 6.0,
+            weights: [10.0, 1.0, 0.2, 1.0, 1.0, 2.0],
+            start: BalanceParams::default(),
+            phase0: 0.2,
+            pushes_n: vec![200.0, -200.0],
+            variant: biped_pso::Variant::Constriction,
+        }
+    }
+}
+
+/// Result of a tuning run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneOutcome {
+    /// The best parameters.
+    pub params: BalanceParams,
+    /// Their cost.
+    pub cost: f64,
+    /// Best cost after each iteration.
+    pub best_history: Vec<f64>,
+    /// Rollouts evaluated.
+    pub evaluations: usize,
+}
+
+/// The cost of `params` rolled out from `start` for `window_s` (see the module header).
+pub fn rollout_cost(
+    walker: &Walker,
+    params: &BalanceParams,
+    ws: &mut Workspace,
+    start: &WalkerState,
+    window_s: f64,
+    weights: &[f64; 6],
+) -> f64 {
+    rollout_cost_pushed(walker, params, ws, start, window_s, weights, None)
+}
+
+/// [`rollout_cost`] with a push at the window start (force, N, for 0.1 s).
+pub fn rollout_cost_pushed(
+    walker: &Walker,
+    params: &BalanceParams,
+    ws: &mut Workspace,
+    start: &WalkerState,
+    window_s: f64,
+    weights: &[f64; 6],
+    push_n: Option<f64>,
+) -> f64 {
+    let mut opts = RunOptions::plain(window_s);
+    opts.settle_s = 0.0;
+    opts.push = push_n.map(|f| crate::balance::run::Push {
+        start_s: start.dyn_state.t,
+        duration_s: 0.1,
+        force_n: f,
+    });
+    let r = run_balanced_with(walker, params, ws, start, &opts, &mut Quiet);
+    let m = &r.metrics;
+    let t_run = r.last.dyn_state.t - start.dyn_state.t;
+    let fall = if r.survived() {
+        0.0
+    } else {
+        1.0 - (t_run / window_s).clamp(0.0, 1.0)
+    };
+    let v_ref = walker.plant.target.reference().speed_mps();
+    let v = if t_run > 0.0 {
+        (r.last.dyn_state.q[0] - start.dyn_state.q[0]) / t_run
+    } else {
+        0.0
+    };
+    let limit = walker.settings.torque_limit_nm;
+    let effort: f64 = m
+        .torque_peak_nm
+        .iter()
+        .zip(&limit)
+        .map(|(t, l)| (t / l).powi(2))
+        .sum::<f64>()
+        / 6.0;
+    let at_limit = m.at_limit_fraction().iter().sum::<f64>() / 6.0;
+    let loss = if m.n > 0 { m.mean_loss() } else { 10.0 };
+    let t_ref = walker.stride_time_s();
+    let stride_err = match m.stride(start.dyn_state.t + 1.0) {
+        Some((t, _)) => ((t - t_ref) / t_ref).abs(),
+        None => 1.0,
+    };
+    let j = loss
+        + weights[0] * fall
+        + weights[1] * ((v - v_ref).abs() / v_ref)
+        + weights[2] * effort
+        + weights[3] * at_limit
+        + weights[4] * stride_err
+        + weights[5] * m.rms_pitch_error_rad();
+    if j.is_finite() { j } else { f64::INFINITY }
+}
+
+/// Tunes the walker's parameters from its start state with the swarm.
+pub fn tune<F: FnMut(usize, f64)>(
+    walker: &Walker,
+    cfg: &TuneConfig,
+    mut progress: F,
+) -> Result<TuneOutcome, SimError> {
+    let lo: Vec<f64> = PARAM_BOUNDS.iter().map(|b| b.0).collect();
+    let hi: Vec<f64> = PARAM_BOUNDS.iter().map(|b| b.1).collect();
+    let bounds = biped_pso::Bounds::new(lo, hi)?;
+    let swarm_cfg = cfg
+        .variant
+        .config()
+        .with_seed(cfg.seed)
+        .with_particles(cfg.particles)
+        .with_max_iters(cfg.iterations);
+    let start_x = cfg.start.to_array().to_vec();
+    let mut swarm = biped_pso::Swarm::with_warm_start(bounds, swarm_cfg, &[start_x])?;
+    // Snapshots: the start, and the state reached by the warm start after `window_s` (when
+    // it gets there upright), so that a particle is judged on starting *and* on walking on.
+    let first = walker.initial_state(cfg.phase0);
+    let mut snaps = vec![first];
+    {
+        let mut ws = Workspace::new(&walker.plant);
+        let mut opts = RunOptions::plain(cfg.window_s);
+        opts.settle_s = 0.0;
+        let r = run_balanced_with(walker, &cfg.start, &mut ws, &first, &opts, &mut Quiet);
+        if r.survived() {
+            snaps.push(r.last);
+        }
+    }
+    // Scenarios: each snapshot unpushed, and the last snapshot with each push.
+    let mut scen: Vec<(usize, Option<f64>)> = (0..snaps.len()).map(|k| (k, None)).collect();
+    for &f in &cfg.pushes_n {
+        scen.push((snaps.len() - 1, Some(f)));
+    }
+    let jobs: Vec<(usize, usize)> = (0..cfg.particles)
+        .flat_map(|i| (0..scen.len()).map(move |k| (i, k)))
+        .collect();
+    let mut best_history = Vec::with_capacity(cfg.iterations);
+    let mut evaluations = 0;
+    for it in 0..cfg.iterations {
+        let rows: Vec<Vec<f64>> = swarm.ask().to_vecs();
+        let parts: Vec<f64> = jobs
+            .par_iter()
+            .map_init(
+                || Workspace::new(&walker.plant),
+                |ws, &(i, k)| match BalanceParams::from_slice(&rows[i]) {
+                    Ok(p) => rollout_cost_pushed(
+                        walker,
+                        &p,
+                        ws,
+                        &snaps[scen[k].0],
+                        cfg.window_s,
+                        &cfg.weights,
+                        scen[k].1,
+                    ),
+                    Err(_) => f64::INFINITY,
+                },
+            )
+            .collect();
+        let costs: Vec<f64> = parts
+            .chunks_exact(scen.len())
+            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+            .collect();
+        evaluations += parts.len();
+        swarm.tell(&costs)?;
+        best_history.push(swarm.best_cost());
+        progress(it, swarm.best_cost());
+    }
+    let params = BalanceParams::from_slice(swarm.best_position())?;
+    Ok(TuneOutcome {
+        params,
+        cost: swarm.best_cost(),
+        best_history,
+        evaluations,
+    })
+}
+
+#[allow(dead_code)]
+const _: () = assert!(NPARAM == PARAM_BOUNDS.len());

@@ -1,0 +1,157 @@
+//! The balanced free walk (issue 10): only gravity, contact and the six joint torques act;
+//! the committed parameters walk; tuning is identical for any thread count; bad parameters
+//! are refused with the field named.
+
+use biped_contact::{ContactData, contact_forces};
+use biped_dyn::{Data, inverse_dynamics};
+use biped_sim::balance::{
+    BalanceParams, BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, TuneConfig, Walker,
+    balanced_walker, run_balanced, tune,
+};
+
+fn committed() -> BalanceParams {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/walk/balanced.json"
+    );
+    let text = std::fs::read_to_string(path).expect("fixtures/walk/balanced.json");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    serde_json::from_value(v["params"].clone()).expect("params")
+}
+
+fn walker(p: BalanceParams) -> Walker {
+    let robot = biped_model::Robot::default_robot().expect("robot");
+    balanced_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        0.0,
+        p,
+        BalanceSettings::default(),
+    )
+    .expect("walker")
+}
+
+#[test]
+fn only_gravity_contact_and_the_six_joint_torques_act() {
+    // Second method: biped-dyn's inverse dynamics of every recorded row, minus the contact
+    // force recomputed by biped-contact at that state, must leave exactly the six recorded
+    // torques on the joints and nothing on the base (x, y, pitch): no residual exists.
+    let w = walker(committed());
+    let start = w.initial_state(0.2);
+    let mut rec = BalanceRecorder::new(1, &start);
+    let r = run_balanced(&w, &start, &RunOptions::plain(1.0), &mut rec);
+    assert!(r.survived(), "{:?}", r.fall);
+    let t = rec.to_table("test").expect("table");
+    let names = biped_dyn::COORD_NAMES;
+    let col = |n: &str| t.column(n).expect(n).to_vec();
+    let q: Vec<Vec<f64>> = names.iter().map(|n| col(n)).collect();
+    let qd: Vec<Vec<f64>> = names.iter().map(|n| col(&format!("{n}_dot"))).collect();
+    let qdd: Vec<Vec<f64>> = names.iter().map(|n| col(&format!("{n}_ddot"))).collect();
+    let tau: Vec<Vec<f64>> = biped_sim::JOINT_NAMES
+        .iter()
+        .map(|n| col(&format!("tau_{n}_Nm")))
+        .collect();
+    let model = &w.plant.model;
+    let mut data = Data::new(model);
+    let mut worst_base: f64 = 0.0;
+    let mut worst_joint: f64 = 0.0;
+    for k in (0..t.len()).step_by(7) {
+        let qq: [f64; 9] = std::array::from_fn(|i| q[i][k]);
+        let vv: [f64; 9] = std::array::from_fn(|i| qd[i][k]);
+        let aa: [f64; 9] = std::array::from_fn(|i| qdd[i][k]);
+        let id = inverse_dynamics(model, &mut data, &qq, &vv, &aa);
+        let mut qc = [0.0; 9];
+        let mut cd = ContactData::default();
+        contact_forces(&w.plant.contact, model, &data, &mut cd, &mut qc);
+        for i in 0..3 {
+            worst_base = worst_base.max((id[i] - qc[i]).abs());
+        }
+        for j in 0..6 {
+            worst_joint = worst_joint.max((id[3 + j] - qc[3 + j] - tau[j][k]).abs());
+        }
+    }
+    // Round-off of a 9×9 solve with forces of ~1e3 N: 1e-6 N (N·m).
+    assert!(worst_base < 1e-6, "base residual {worst_base}");
+    assert!(worst_joint < 1e-6, "joint mismatch {worst_joint}");
+}
+
+#[test]
+fn the_committed_parameters_walk_ten_seconds() {
+    // Issue 10's first claim on the default robot (the value is the simulation's own).
+    let w = walker(committed());
+    let r = run_balanced(
+        &w,
+        &w.initial_state(0.2),
+        &RunOptions::plain(10.0),
+        &mut biped_sim::balance::Quiet,
+    );
+    assert!(r.survived(), "fell: {:?} {:?}", r.fall, r.diverged);
+    assert!(r.distance_m() > 3.0, "distance {}", r.distance_m());
+    for (j, f) in r.metrics.commanded_over_limit_fraction().iter().enumerate() {
+        assert_eq!(*f, 0.0, "joint {j} commanded over its limit");
+    }
+    // Contact you can believe: below a third of the 30 mm sphere radius.
+    assert!(
+        r.metrics.max_penetration_m < 0.010,
+        "{}",
+        r.metrics.max_penetration_m
+    );
+}
+
+#[test]
+fn the_committed_parameters_walk_sixty_seconds_and_recover_from_a_push() {
+    let w = walker(committed());
+    let start = w.initial_state(0.2);
+    let r = run_balanced(
+        &w,
+        &start,
+        &RunOptions::plain(60.0),
+        &mut biped_sim::balance::Quiet,
+    );
+    assert!(r.survived(), "fell: {:?} {:?}", r.fall, r.diverged);
+    // Steady walking: many strides, a positive speed from the strike positions.
+    assert!(r.metrics.strikes.len() > 100, "{}", r.metrics.strikes.len());
+    assert!(r.metrics.speed_mps(2.0).expect("speed") > 0.3);
+    // The push protocol brackets a survivable push both ways (bisection from one snapshot):
+    // a zero push survives by the 60 s walk above, so each bound is ≥ 0 and finite.
+    let p = biped_sim::balance::push_test(&w, &w.params, &start, &Default::default())
+        .expect("push moment reached");
+    assert!(p.forward_ns > 0.0 && p.backward_ns > 0.0, "{p:?}");
+    assert!(p.forward_ns < 200.0 && p.backward_ns < 200.0, "{p:?}");
+}
+
+#[test]
+fn tuning_is_identical_for_one_and_two_threads() {
+    let w = walker(committed());
+    let mut cfg = TuneConfig::standard(7);
+    cfg.particles = 4;
+    cfg.iterations = 2;
+    cfg.window_s = 0.3;
+    cfg.start = committed();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| tune(&w, &cfg, |_, _| {}).expect("tune"))
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.params, b.params);
+    assert_eq!(a.best_history, b.best_history);
+}
+
+#[test]
+fn bad_parameters_are_refused_with_their_name() {
+    let mut x = committed().to_array();
+    x[1] = f64::NAN;
+    let e = BalanceParams::from_slice(&x).expect_err("NaN");
+    assert!(e.to_string().contains("kp_right_knee"), "{e}");
+    let e = BalanceParams::from_slice(&x[..5]).expect_err("short");
+    assert!(e.to_string().contains("expected 18"), "{e}");
+    let mut s = BalanceSettings::default();
+    s.torque_limit_nm[2] = 0.0;
+    let robot = biped_model::Robot::default_robot().expect("robot");
+    let e = balanced_walker(&robot, GroundChoice::RubberSole, 0.0, committed(), s)
+        .expect_err("zero limit");
+    assert!(e.to_string().contains("ankle_r"), "{e}");
+}

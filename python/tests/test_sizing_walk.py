@@ -1,0 +1,83 @@
+"""Sizing and the walking simulation against the CLI's JSON on the same inputs."""
+
+import numpy as np
+import pytest
+
+import biped
+
+
+def test_sizing_equals_cli(robot, cli):
+    out = cli("sizing", "--json")
+    s = biped.sizing(robot)
+    peaks = {j["joint"]: j["peak_nm"] for j in s["joints"]}
+    for joint, v in out["peaks_nm"].items():
+        if joint == "ankle_per_motor":
+            assert s["ankle_per_motor_nm"] == pytest.approx(v, rel=1e-12)
+        else:
+            assert peaks[joint] == pytest.approx(v, rel=1e-12), joint
+    assert s["robot_motor"]["motor"] == out["motor"]["name"]
+    assert s["hip_bracket"]["stress_mpa"] == pytest.approx(out["bracket_stress_mpa"]["hip"], rel=1e-12)
+    n = len(s["time"])
+    assert s["generalised"].shape == (n, 9)
+    # Second method: the peak knee torque is the largest |Q| of the knee columns (q_rk, q_lk).
+    knee = max(peaks.get("knee_r", 0), peaks.get("knee_l", 0))
+    assert knee <= np.abs(s["generalised"][:, [4, 7]]).max() + 1e-9
+
+
+def test_sizing_bad_input(robot):
+    with pytest.raises(ValueError, match="ankle_share"):
+        biped.sizing(robot, ankle_share=2.0)
+
+
+def test_walk_equals_cli(cli):
+    out = cli("walk", "--mode", "supported", "--seconds", "0.25", "--seed", "3", "--json")
+    r = biped.walk(mode="supported", seconds=0.25, seed=3)
+    s = r.summary
+    assert s["mode"] == "supported" and s["steps"] == out["steps"]
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12, abs=1e-15)
+    for j, v in out["rms_deg"].items():
+        assert s["rms_deg"][j] == pytest.approx(v, rel=1e-12), j
+    assert s["final_gains"]["kp"] == pytest.approx(out["final_gains"]["kp"], rel=1e-12)
+    t = r.series["time"]
+    assert len(t) == len(r.series["q_rk"]) > 0
+    # Closed form: the series rows are 10 steps of 0.1 ms apart.
+    np.testing.assert_allclose(np.diff(t), 1e-3, rtol=1e-9)
+    assert s["iterations"] == out["iterations"] == 1
+    assert r.gains.shape == (1, 100, 12)
+
+
+def test_walk_bad_input():
+    assert "supported" in biped.walk_modes()
+    with pytest.raises(ValueError, match=r"mode=\"walking\": expected one of"):
+        biped.walk(mode="walking", seconds=0.1)
+    with pytest.raises(ValueError, match="record_every"):
+        biped.walk(mode="supported", seconds=0.1, record_every=0)
+    with pytest.raises(TypeError):
+        biped.walk("supported")  # keyword-only
+
+
+def test_walk_with_an_explicit_robot_equals_the_default():
+    # The default robot scaled "to itself" (1.28 m, 60 kg, same cadence) is the report's
+    # scaling: a second path through Plant::new must give the very same walk.
+    a = biped.walk(mode="supported", seconds=0.25, seed=5)
+    b = biped.walk(mode="supported", seconds=0.25, seed=5, robot=biped.Robot.default())
+    assert a.summary["distance_m"] == b.summary["distance_m"]
+    np.testing.assert_array_equal(a.series["q_rk"], b.series["q_rk"])
+
+
+def test_balanced_walk_equals_cli(cli):
+    # Issue 10's free walk through Python: the same summary as the CLI, zero residual, and
+    # rows that are 10 steps of 0.1 ms apart (closed form).
+    out = cli("walk", "--mode", "balanced", "--seconds", "2", "--json")
+    r = biped.walk(mode="balanced", seconds=2.0)
+    s = r.summary
+    assert s["mode"] == "balanced" and s["steps"] == out["steps"]
+    assert s["fell"] is False and out["fell"] is False
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12)
+    for j, v in out["rms_deg"].items():
+        assert s["rms_deg"][j] == pytest.approx(v, rel=1e-12), j
+    assert s["residual"]["rms"]["y_N"] == 0.0
+    for j, v in s["commanded_over_limit_fraction"].items():
+        assert v == 0.0, j
+    np.testing.assert_allclose(np.diff(r.series["time"]), 1e-3, rtol=1e-9)
+    assert "tau_ankle_r_Nm" in r.series and "q_la_ddot" in r.series

@@ -1,0 +1,175 @@
+//! `walk --mode balanced` as a user meets it: the JSON fields of issue 10, and bad input →
+//! one line on stderr and exit code 2.
+
+use std::process::Command;
+
+fn xtask(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .output()
+        .expect("run xtask");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn assert_bad(args: &[&str], needle: &str) {
+    let (code, _, err) = xtask(args);
+    assert_eq!(code, 2, "exit code for {args:?}; stderr: {err}");
+    assert!(
+        err.contains(needle),
+        "stderr for {args:?} lacks {needle:?}: {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line expected: {err}");
+}
+
+#[test]
+fn balanced_json_has_the_issue_fields_and_zero_residual() {
+    let (code, out, err) = xtask(&["walk", "--mode", "balanced", "--seconds", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    for k in [
+        "stride_time_s",
+        "stride_length_m",
+        "step_count",
+        "torque_peak_nm",
+        "commanded_over_limit_fraction",
+        "trunk_pitch_range_deg",
+        "max_penetration_mm",
+        "cost_of_transport",
+        "mean_speed_mps",
+        "rms_deg",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(v["mode"], "balanced");
+    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
+    assert_eq!(v["residual"]["rms"]["y_N"], 0.0);
+    for j in ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
+        assert_eq!(v["commanded_over_limit_fraction"][j], 0.0, "{j}");
+        assert!(v["torque_peak_nm"][j].as_f64().expect("peak") <= 100.0 + 1e-9);
+    }
+}
+
+#[test]
+fn balanced_bad_input_is_one_line_and_exit_2() {
+    assert_bad(
+        &["walk", "--mode", "balanced", "--seconds", "-1"],
+        "--seconds",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--seconds", "NaN"],
+        "--seconds",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--ground", "ice"],
+        "--ground",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--slope-deg", "45"],
+        "--slope-deg",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--noise-deg", "-2"],
+        "--noise-deg",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--torque-limit-nm", "100,100"],
+        "--torque-limit-nm",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--torque-limit-nm", "0"],
+        "torque_limit_nm",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--robot",
+            "no/such/robot.json",
+        ],
+        "--robot",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--params",
+            "fixtures/robot.json",
+        ],
+        "fixtures/robot.json",
+    );
+    assert_bad(&["walk", "--mode", "walking"], "--mode");
+}
+
+#[test]
+fn an_unbalanceable_robot_is_refused_or_falls_honestly() {
+    // A trunk five times heavier than the default (184 kg on 100 N·m motors): the run either
+    // refuses it with one line or reports the fall — never a panic, hang or NaN.
+    let dir = std::env::temp_dir().join(format!("biped-heavy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fixtures/robot.json"
+    ))
+    .expect("robot");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let m = v["segments"]["trunk"]["mass_kg"].as_f64().expect("mass");
+    v["segments"]["trunk"]["mass_kg"] = serde_json::json!(5.0 * m);
+    let total = v["total_mass_kg"].as_f64().expect("total");
+    v["total_mass_kg"] = serde_json::json!(total + 4.0 * m);
+    let path = dir.join("heavy.json");
+    std::fs::write(&path, serde_json::to_string(&v).expect("ser")).expect("write");
+    let p = path.to_string_lossy().to_string();
+    let (code, out, err) = xtask(&[
+        "walk",
+        "--mode",
+        "balanced",
+        "--seconds",
+        "3",
+        "--robot",
+        &p,
+        "--json",
+    ]);
+    assert!(!err.contains("panicked"), "{err}");
+    if code == 0 {
+        let s: serde_json::Value = serde_json::from_str(&out).expect("json");
+        assert_eq!(
+            s["fell"], true,
+            "a 184 kg trunk on these motors should not walk"
+        );
+        assert!(!out.contains("NaN"));
+    } else {
+        assert_eq!(code, 2, "{err}");
+    }
+}
+
+#[test]
+fn sizing_the_free_walk_gives_back_its_own_torques() {
+    // Issue 11's torque_check on the robot's own free walk (issue 10), recorded at the
+    // default 1 kHz: inverse dynamics of the series must return the applied torques and no
+    // base force (aim ≤ 0.5 N·m RMS per joint, base ≤ 1 % of the body weight).
+    let dir = std::env::temp_dir().join(format!("biped-free-walk-{}", std::process::id()));
+    let d = dir.to_string_lossy().to_string();
+    let (code, _, err) = xtask(&["walk", "--mode", "balanced", "--seconds", "2", "--out", &d]);
+    assert_eq!(code, 0, "{err}");
+    let series = dir.join("walk_balanced_series.csv");
+    let s = series.to_string_lossy().to_string();
+    let (code, out, err) = xtask(&["sizing", "--motion", &s, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let tc = &v["torque_check"];
+    for j in tc["joints_nm"].as_array().expect("joints") {
+        let rms = j["rms"].as_f64().expect("rms");
+        assert!(rms <= 0.5, "{}: {rms} N·m RMS", j["name"]);
+    }
+    for f in tc["base_rms_fraction_of_weight"].as_array().expect("base") {
+        assert!(f.as_f64().expect("fraction") <= 0.01, "{f}");
+    }
+}
