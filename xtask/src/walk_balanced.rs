@@ -150,10 +150,11 @@ pub fn setup(args: &Args) -> Result<Setup> {
         bar.finish_and_clear();
         s.walker = s.walker.with_params(out.params)?;
         s.params_source = format!(
-            "--tune: {} particles × {} iterations, {} s windows from 2 snapshots, seed {}, cost {:.4}, {:.1} s wall",
+            "--tune: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
             cfg.particles,
             cfg.iterations,
             cfg.window_s,
+            cfg.pushes_n,
             cfg.seed,
             out.cost,
             t0.elapsed().as_secs_f64()

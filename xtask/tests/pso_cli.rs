@@ -3,32 +3,13 @@
 //! ring with k ≥ swarm size, a non-finite bound, a malformed inertia schedule or restart)
 //! is one line on stderr with exit code 2.
 
-use std::process::Command;
-
-fn xtask(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run xtask");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::xtask;
 
 fn assert_bad(args: &[&str], needle: &str) {
     let mut all = vec!["pso-bench"];
     all.extend_from_slice(args);
-    let (code, _, err) = xtask(&all);
-    assert_eq!(code, 2, "exit code for {args:?}; stderr: {err}");
-    assert!(
-        err.contains(needle),
-        "stderr for {args:?} lacks {needle:?}: {err}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "one line expected: {err}");
+    common::assert_bad(&all, needle);
 }
 
 fn json(args: &[&str]) -> serde_json::Value {

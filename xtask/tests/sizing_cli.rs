@@ -2,30 +2,12 @@
 //! `torque_check`, the 3-D sizing (`--3d`), and bad input → one line, exit code 2.
 
 use std::path::PathBuf;
-use std::process::Command;
-
-fn xtask(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run xtask");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::xtask;
 
 fn assert_bad(args: &[&str], needle: &str) {
-    let (code, _, err) = xtask(args);
-    assert_eq!(code, 2, "exit code for {args:?}; stderr: {err}");
-    assert!(
-        err.contains(needle),
-        "stderr for {args:?} lacks {needle:?}: {err}"
-    );
-    assert!(!err.contains("panicked") && !err.contains("NaN"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "one line expected: {err}");
+    let err = common::assert_bad(args, needle);
+    assert!(!err.contains("NaN"), "{err}");
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -1,31 +1,8 @@
 //! `walk --mode balanced` as a user meets it: the JSON fields of issue 10, and bad input →
 //! one line on stderr and exit code 2.
 
-use std::process::Command;
-
-fn xtask(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run xtask");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn assert_bad(args: &[&str], needle: &str) {
-    let (code, _, err) = xtask(args);
-    assert_eq!(code, 2, "exit code for {args:?}; stderr: {err}");
-    assert!(
-        err.contains(needle),
-        "stderr for {args:?} lacks {needle:?}: {err}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "one line expected: {err}");
-}
+mod common;
+use common::{assert_bad, xtask};
 
 #[test]
 fn balanced_json_has_the_issue_fields_and_zero_residual() {
