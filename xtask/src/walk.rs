@@ -70,6 +70,10 @@ pub struct Args {
     /// Balanced mode: re-tune the balance parameters with the swarm first.
     #[arg(long)]
     pub tune: bool,
+    /// Balanced mode, with --tune: also judge every particle on ±2° slopes and trunk mass
+    /// ±20 % (the robustness cases; twice the rollouts).
+    #[arg(long)]
+    pub tune_robust: bool,
     /// Balanced mode: tuned parameters file (default fixtures/walk/balanced.json).
     #[arg(long)]
     pub params: Option<PathBuf>,
@@ -117,6 +121,7 @@ impl Args {
             json: false,
             robot: None,
             tune: false,
+            tune_robust: false,
             params: None,
             ground: "rubber".into(),
             slope_deg: 0.0,
@@ -299,6 +304,13 @@ pub fn run(args: &Args) -> Result<()> {
     if args.mode == "balanced" {
         return crate::walk_balanced::run(args);
     }
+    // Without --out no series is written: record one row only, so that memory does not grow
+    // with the walk's length (issue 13: 630 MB for 600 s before).
+    let mut a = args.clone();
+    if a.out.is_none() {
+        a.record_every = u64::MAX;
+    }
+    let args = &a;
     let r = simulate(args)?;
     let s = summary(&r);
     if let Some(dir) = &args.out {

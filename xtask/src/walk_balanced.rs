@@ -138,19 +138,43 @@ pub fn setup(args: &Args) -> Result<Setup> {
         robot_name: robot.name.clone(),
         params_source: source,
     };
+    if args.tune_robust && !args.tune {
+        return Err(bad("--tune-robust needs --tune"));
+    }
     if args.tune {
         let mut cfg = TuneConfig::standard(args.seed);
         cfg.start = params;
+        let mut others = Vec::new();
+        if args.tune_robust {
+            for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
+                let mut r = robot.clone();
+                let dm = r.segments.trunk.mass_kg * (trunk - 1.0);
+                r.segments.trunk.mass_kg += dm;
+                r.total_mass_kg += dm;
+                others.push(balanced_walker(
+                    &r,
+                    ground,
+                    (args.slope_deg + slope_deg).to_radians(),
+                    params,
+                    settings,
+                )?);
+            }
+        }
         let bar = cli::progress(cfg.iterations as u64, "tuning");
         let t0 = Instant::now();
-        let out = tune(&s.walker, &cfg, |_, c| {
+        let out = biped_sim::balance::tune_on(&s.walker, &others, &cfg, |_, c| {
             bar.set_message(format!("best cost {c:.4}"));
             bar.inc(1);
         })?;
         bar.finish_and_clear();
         s.walker = s.walker.with_params(out.params)?;
         s.params_source = format!(
-            "--tune: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
+            "--tune{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
+            if args.tune_robust {
+                " --tune-robust (also ±2° slopes, trunk mass ±20 %)"
+            } else {
+                ""
+            },
             cfg.particles,
             cfg.iterations,
             cfg.window_s,
@@ -178,6 +202,7 @@ pub struct MotorCheck {
     margin: [f64; 6],
     inner: BalanceRecorder,
     record: bool,
+    settle_s: f64,
 }
 
 impl biped_sim::balance::StepObserver for MotorCheck {
@@ -191,7 +216,7 @@ impl biped_sim::balance::StepObserver for MotorCheck {
         if self.record {
             self.inner.on_step(w, s, i, ws);
         }
-        if s.dyn_state.t < 2.0 {
+        if s.dyn_state.t < self.settle_s {
             return;
         }
         self.n += 1;
@@ -208,8 +233,14 @@ impl biped_sim::balance::StepObserver for MotorCheck {
 }
 
 impl MotorCheck {
-    fn new(motor: biped_sizing::Motor, inner: BalanceRecorder, record: bool) -> Self {
+    fn new(
+        motor: biped_sizing::Motor,
+        inner: BalanceRecorder,
+        record: bool,
+        settle_s: f64,
+    ) -> Self {
         MotorCheck {
+            settle_s,
             motor,
             n: 0,
             sum_t2: [0.0; 6],
@@ -230,7 +261,8 @@ impl MotorCheck {
             } else {
                 0.0
             };
-            let holds = self.peak[j] <= self.motor.peak_nm
+            let holds = self.n > 0
+                && self.peak[j] <= self.motor.peak_nm
                 && rms <= self.motor.rated_nm
                 && self.margin[j] >= 1.0;
             all &= holds;
@@ -242,7 +274,8 @@ impl MotorCheck {
         }
         json!({"motor": self.motor.name, "peak_nm": self.motor.peak_nm, "rated_nm": self.motor.rated_nm,
                "no_load_speed_rad_s": self.motor.no_load_speed_rad_s, "holds": all,
-               "rule": "after 2 s: peak |τ| ≤ motor peak, RMS τ ≤ rated (thermal), |τ| ≤ τ_peak (1 − |ω|/ω_0) at every step (no safety factor: the robot's own walk as commanded)",
+               "samples": self.n,
+               "rule": "after the settling time: peak |τ| ≤ motor peak, RMS τ ≤ rated (thermal), |τ| ≤ τ_peak (1 − |ω|/ω_0) at every step (no safety factor: the robot's own walk as commanded)",
                "joints": per})
     }
 }
@@ -288,6 +321,7 @@ pub fn simulate(args: &Args, record: bool) -> Result<BalancedRun> {
         motor,
         BalanceRecorder::new(args.record_every.max(1), &start),
         record,
+        opts.settle_s,
     );
     let t0 = Instant::now();
     let run = run_balanced(w, &start, &opts, &mut check);
@@ -394,9 +428,10 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         println!(
             "balanced mode: {}; {:.2} m, speed {} m/s, stride {} s; wall {:.3} s",
-            match b.run.fall {
-                Some((t, r)) => format!("fell at {t:.2} s ({})", r.describe()),
-                None => "walked without falling".into(),
+            match (&b.run.fall, &b.run.diverged) {
+                (Some((t, r)), _) => format!("fell at {t:.2} s ({})", r.describe()),
+                (None, Some((t, why))) => format!("stopped at {t:.2} s: {why}"),
+                (None, None) => "walked without falling".into(),
             },
             b.run.distance_m(),
             s["mean_speed_mps"],
@@ -445,9 +480,10 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
          (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
          k = 2.89e6 N/m^1.5). See docs/walking.md.",
     );
-    let verdict = |b: &BalancedRun| match b.run.fall {
-        Some((t, r)) => format!("falls at {t:.2} s ({})", r.describe()),
-        None => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
+    let verdict = |b: &BalancedRun| match (&b.run.fall, &b.run.diverged) {
+        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
+        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
+        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
     };
     s.text(format!(
         "**The report's claim (10 s of PD+PSO walking) for the free robot**: {}{}.",
@@ -497,13 +533,20 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         ),
         "reference re-phased at each heel strike; aim ≤ 5°",
     );
+    let shares = |v: &Value| {
+        biped_sim::JOINT_NAMES
+            .iter()
+            .map(|j| format!("{j} {:.1} %", 100.0 * v[*j].as_f64().unwrap_or(f64::NAN)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     s.row(
         "balanced: commanded torque over ±100 N·m (share of steps)",
         "100 N·m motors (§1.3)",
-        format!("{}", sm["commanded_over_limit_fraction"]),
+        shares(&sm["commanded_over_limit_fraction"]),
         format!(
-            "planned within the limits; joint held at the limit: {}",
-            sm["at_limit_fraction"]
+            "planned within the limits (no clip); joint held at its limit: {}",
+            shares(&sm["at_limit_fraction"])
         ),
     );
     s.row(
@@ -694,10 +737,10 @@ pub fn robustness(args: &Args) -> Result<Value> {
         let m = &r.metrics;
         let rms = m.rms_error_rad().iter().sum::<f64>() / 6.0;
         let lim = m.at_limit_fraction().iter().cloned().fold(0.0, f64::max);
-        let verdict = match r.fall {
-            Some((t, why)) => format!("falls at {t:.2} s ({})", why.describe()),
-            None if r.diverged.is_some() => "diverged".into(),
-            None => "walks".into(),
+        let verdict = match (&r.fall, &r.diverged) {
+            (Some((t, why)), _) => format!("falls at {t:.2} s ({})", why.describe()),
+            (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
+            (None, None) => "walks".into(),
         };
         let speed = m.speed_mps(r.settle_s);
         table.push_str(&format!(

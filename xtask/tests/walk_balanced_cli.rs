@@ -83,6 +83,18 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         "fixtures/robot.json",
     );
     assert_bad(&["walk", "--mode", "walking"], "--mode");
+    assert_bad(
+        &["walk", "--mode", "balanced", "--tune-robust"],
+        "--tune-robust needs --tune",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--motor", "no-such-motor"],
+        "--motor",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--pso-study", "0"],
+        "--pso-study",
+    );
 }
 
 #[test]
@@ -117,10 +129,12 @@ fn an_unbalanceable_robot_is_refused_or_falls_honestly() {
     assert!(!err.contains("panicked"), "{err}");
     if code == 0 {
         let s: serde_json::Value = serde_json::from_str(&out).expect("json");
+        // It must not be reported as a walk: a fall or a stop (the joint-rate runaway test).
         assert_eq!(
-            s["fell"], true,
+            s["completed"], false,
             "a 184 kg trunk on these motors should not walk"
         );
+        assert!(s["fell"] == true || s["diverged"].is_string(), "{s}");
         assert!(!out.contains("NaN"));
     } else {
         assert_eq!(code, 2, "{err}");

@@ -138,6 +138,29 @@ fn tuning_is_identical_for_one_and_two_threads() {
     let (a, b) = (run(1), run(2));
     assert_eq!(a.params, b.params);
     assert_eq!(a.best_history, b.best_history);
+    // With another plant in the scenarios (a 2° slope), the same holds.
+    let robot = biped_model::Robot::default_robot().expect("robot");
+    let slope = balanced_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        2f64.to_radians(),
+        committed(),
+        BalanceSettings::default(),
+    )
+    .expect("slope walker");
+    let run_on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| {
+                biped_sim::balance::tune_on(&w, std::slice::from_ref(&slope), &cfg, |_, _| {})
+                    .expect("tune_on")
+            })
+    };
+    let (c, d) = (run_on(1), run_on(2));
+    assert_eq!(c.params, d.params);
+    assert_eq!(c.evaluations, cfg.particles * cfg.iterations * 5);
 }
 
 #[test]

@@ -77,7 +77,7 @@ pub struct BalanceMetrics {
     pub pitch_range: (f64, f64),
     /// Largest |pitch − pitch_ref|, rad.
     pub max_pitch_dev: f64,
-    /// Deepest sphere penetration, m.
+    /// Deepest sphere penetration over the whole walk (settling included), m.
     pub max_penetration_m: f64,
     /// Positive joint work, J.
     pub positive_work_j: f64,

@@ -59,6 +59,7 @@ pub fn summary_json(
         "mode": "balanced",
         "robot": robot_name,
         "params_source": params_source,
+        "completed": r.survived(),
         "fell": r.fall.is_some(),
         "fall_time_s": r.fall.map(|f| num(f.0)).unwrap_or(Value::Null),
         "fall_reason": r.fall.map(|f| Value::String(f.1.describe())).unwrap_or(Value::Null),

@@ -153,6 +153,18 @@ pub fn rollout_cost_pushed(
 pub fn tune<F: FnMut(usize, f64)>(
     walker: &Walker,
     cfg: &TuneConfig,
+    progress: F,
+) -> Result<TuneOutcome, SimError> {
+    tune_on(walker, &[], cfg, progress)
+}
+
+/// [`tune`] with more plants judged too (e.g. a slope, another trunk mass): each adds the
+/// rollout from its own start state to every particle's scenarios, so the parameters are
+/// tuned for the set (robustness by design, not by luck).
+pub fn tune_on<F: FnMut(usize, f64)>(
+    walker: &Walker,
+    others: &[Walker],
+    cfg: &TuneConfig,
     mut progress: F,
 ) -> Result<TuneOutcome, SimError> {
     let lo: Vec<f64> = PARAM_BOUNDS.iter().map(|b| b.0).collect();
@@ -179,10 +191,18 @@ pub fn tune<F: FnMut(usize, f64)>(
             snaps.push(r.last);
         }
     }
-    // Scenarios: each snapshot unpushed, and the last snapshot with each push.
-    let mut scen: Vec<(usize, Option<f64>)> = (0..snaps.len()).map(|k| (k, None)).collect();
-    for &f in &cfg.pushes_n {
-        scen.push((snaps.len() - 1, Some(f)));
+    // Scenarios (walker, start state, push): each snapshot unpushed, the last snapshot with
+    // each push, and every other walker from its own start.
+    let walkers: Vec<&Walker> = std::iter::once(walker).chain(others.iter()).collect();
+    let mut scen: Vec<(usize, WalkerState, Option<f64>)> =
+        snaps.iter().map(|s| (0, *s, None)).collect();
+    if let Some(last) = snaps.last() {
+        for &f in &cfg.pushes_n {
+            scen.push((0, *last, Some(f)));
+        }
+    }
+    for (k, w) in others.iter().enumerate() {
+        scen.push((k + 1, w.initial_state(cfg.phase0), None));
     }
     let jobs: Vec<(usize, usize)> = (0..cfg.particles)
         .flat_map(|i| (0..scen.len()).map(move |k| (i, k)))
@@ -197,13 +217,13 @@ pub fn tune<F: FnMut(usize, f64)>(
                 || Workspace::new(&walker.plant),
                 |ws, &(i, k)| match BalanceParams::from_slice(&rows[i]) {
                     Ok(p) => rollout_cost_pushed(
-                        walker,
+                        walkers[scen[k].0],
                         &p,
                         ws,
-                        &snaps[scen[k].0],
+                        &scen[k].1,
                         cfg.window_s,
                         &cfg.weights,
-                        scen[k].1,
+                        scen[k].2,
                     ),
                     Err(_) => f64::INFINITY,
                 },

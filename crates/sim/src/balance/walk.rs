@@ -133,6 +133,10 @@ pub fn run_balanced_with<O: StepObserver>(
                 ankle_x_m: ankle[0],
             });
         }
+        // Penetration over the whole walk (the first touch-down included).
+        for sp in &ws.contact.spheres {
+            m.max_penetration_m = m.max_penetration_m.max(sp.depth_m);
+        }
         let st = &s.dyn_state;
         if st.t - t0 >= opts.settle_s {
             if !started {
@@ -180,9 +184,6 @@ pub fn run_balanced_with<O: StepObserver>(
             m.max_pitch_dev = m.max_pitch_dev.max(pe.abs());
             m.pitch_range.0 = m.pitch_range.0.min(st.q[2]);
             m.pitch_range.1 = m.pitch_range.1.max(st.q[2]);
-            for sp in &ws.contact.spheres {
-                m.max_penetration_m = m.max_penetration_m.max(sp.depth_m);
-            }
         }
         obs.on_step(walker, &s, &info, ws);
         if let Some(r) = detect_fall(&walker.plant.fall, &s.dyn_state.q) {
