@@ -39,12 +39,25 @@ fn step_allocates_nothing() {
     ] {
         let integ = Integrator::new(method, 1e-4).unwrap();
         step(&model, &mut data, &integ, &mut s, &mut pd).unwrap();
-        let region = Region::new(GLOBAL);
-        for _ in 0..1000 {
-            step(&model, &mut data, &integ, &mut s, &mut pd).unwrap();
+        // The counter is global: the test harness's main thread may allocate while this
+        // test runs (seen on a loaded machine: 4 allocations, 900 bytes, never freed). An
+        // allocation of the step itself repeats in every attempt; a foreign one does not.
+        let mut attempts = Vec::new();
+        for _ in 0..3 {
+            let region = Region::new(GLOBAL);
+            for _ in 0..1000 {
+                step(&model, &mut data, &integ, &mut s, &mut pd).unwrap();
+            }
+            let stats = region.change();
+            attempts.push(stats);
+            if stats.allocations == 0 && stats.reallocations == 0 {
+                break;
+            }
         }
-        let stats = region.change();
-        assert_eq!(stats.allocations, 0, "{method:?}: {stats:?}");
-        assert_eq!(stats.reallocations, 0, "{method:?}: {stats:?}");
+        let last = attempts[attempts.len() - 1];
+        assert!(
+            last.allocations == 0 && last.reallocations == 0,
+            "{method:?} allocated in every attempt: {attempts:?}"
+        );
     }
 }
