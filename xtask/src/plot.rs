@@ -129,18 +129,28 @@ impl Figure {
         );
         let svg = dir.join(format!("{stem}.svg"));
         let png = dir.join(format!("{stem}.png"));
+        // Both written atomically (issue 13): the SVG rendered to a string, the PNG to a
+        // temporary file in the same folder (with the .png extension the encoder needs),
+        // then renamed, so a killed run never leaves a half-written figure.
+        let mut text = String::new();
         {
-            let root = SVGBackend::new(&svg, size).into_drawing_area();
+            let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
             self.draw(&root, rows)?;
             root.present()
                 .map_err(|e| anyhow!("writing {}: {e}", svg.display()))?;
         }
+        crate::cli::write_atomic(&svg, text.as_bytes())?;
+        let tmp = dir.join(format!(".{stem}.tmp-{}.png", std::process::id()));
         {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
             self.draw(&root, rows)?;
             root.present()
                 .map_err(|e| anyhow!("writing {}: {e}", png.display()))?;
         }
+        std::fs::rename(&tmp, &png).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            anyhow!("writing {}: {e}", png.display())
+        })?;
         Ok(vec![svg, png])
     }
 
