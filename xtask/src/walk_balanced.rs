@@ -147,12 +147,8 @@ pub fn setup(args: &Args) -> Result<Setup> {
         let mut others = Vec::new();
         if args.tune_robust {
             for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
-                let mut r = robot.clone();
-                let dm = r.segments.trunk.mass_kg * (trunk - 1.0);
-                r.segments.trunk.mass_kg += dm;
-                r.total_mass_kg += dm;
                 others.push(balanced_walker(
-                    &r,
+                    &with_trunk_mass(&robot, trunk),
                     ground,
                     (args.slope_deg + slope_deg).to_radians(),
                     params,
@@ -278,6 +274,15 @@ impl MotorCheck {
                "rule": "after the settling time: peak |τ| ≤ motor peak, RMS τ ≤ rated (thermal), |τ| ≤ τ_peak (1 − |ω|/ω_0) at every step (no safety factor: the robot's own walk as commanded)",
                "joints": per})
     }
+}
+
+/// `robot` with its trunk mass × `factor` (the total mass follows), for the robustness cases.
+fn with_trunk_mass(robot: &biped_model::Robot, factor: f64) -> biped_model::Robot {
+    let mut r = robot.clone();
+    let dm = r.segments.trunk.mass_kg * (factor - 1.0);
+    r.segments.trunk.mass_kg += dm;
+    r.total_mass_kg += dm;
+    r
 }
 
 /// A finished balanced walk.
@@ -713,10 +718,7 @@ pub fn robustness(args: &Args) -> Result<Value> {
         "| case | result (10 s) | speed after 2 s (m/s) | mean RMS joint error (deg) | joint at limit (max share) | max penetration (mm) |\n|---|---|---|---|---|---|\n",
     );
     for c in &cases {
-        let mut robot = robot0.clone();
-        let dm = robot.segments.trunk.mass_kg * (c.trunk_mass - 1.0);
-        robot.segments.trunk.mass_kg += dm;
-        robot.total_mass_kg += dm;
+        let robot = with_trunk_mass(&robot0, c.trunk_mass);
         let ground = if c.stiffness == 1.0 {
             ground_of(&args.ground)?
         } else {

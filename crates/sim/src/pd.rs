@@ -114,16 +114,21 @@ impl Default for PdConfig {
 impl PdConfig {
     /// Checks the torque limits (finite, > 0).
     pub fn validate(&self) -> Result<(), SimError> {
-        for (i, l) in self.torque_limit_nm.iter().enumerate() {
-            if !(l.is_finite() && *l > 0.0) {
-                return Err(SimError::BadSetting {
-                    field: format!("torque_limit_nm[{i}] ({})", JOINT_NAMES[i]),
-                    message: format!("must be a finite number > 0 N·m, got {l}"),
-                });
-            }
-        }
-        Ok(())
+        validate_torque_limits(&self.torque_limit_nm)
     }
+}
+
+/// Checks six torque limits (finite, > 0 N·m), naming the joint of a bad one.
+pub(crate) fn validate_torque_limits(limits: &[f64; NJOINT]) -> Result<(), SimError> {
+    for (i, l) in limits.iter().enumerate() {
+        if !(l.is_finite() && *l > 0.0) {
+            return Err(SimError::BadSetting {
+                field: format!("torque_limit_nm[{i}] ({})", JOINT_NAMES[i]),
+                message: format!("must be a finite number > 0 N·m, got {l}"),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Tracking error e = q_ref − q of the six joints; `q` is the full 9-vector (eq. 3.1).

@@ -86,6 +86,8 @@ fn the_committed_parameters_walk_ten_seconds() {
         &mut biped_sim::balance::Quiet,
     );
     assert!(r.survived(), "fell: {:?} {:?}", r.fall, r.diverged);
+    // A walk, not a stand or a shuffle: at least 38 % of the reference's 0.786 m/s over the
+    // 10 s (report §1.3), i.e. 3 m.
     assert!(r.distance_m() > 3.0, "distance {}", r.distance_m());
     for (j, f) in r.metrics.commanded_over_limit_fraction().iter().enumerate() {
         assert_eq!(*f, 0.0, "joint {j} commanded over its limit");
@@ -109,14 +111,18 @@ fn the_committed_parameters_walk_sixty_seconds_and_recover_from_a_push() {
         &mut biped_sim::balance::Quiet,
     );
     assert!(r.survived(), "fell: {:?} {:?}", r.fall, r.diverged);
-    // Steady walking: many strides, a positive speed from the strike positions.
-    assert!(r.metrics.strikes.len() > 100, "{}", r.metrics.strikes.len());
+    // Steady walking: at least the scaled human's cadence (two heel strikes per 1.226 s
+    // stride, fixtures/gait/mean_stride.sto: 98 in 60 s), and a speed of at least 38 % of the
+    // reference's 0.786 m/s (report §1.3) from the strike positions.
+    assert!(r.metrics.strikes.len() >= 98, "{}", r.metrics.strikes.len());
     assert!(r.metrics.speed_mps(2.0).expect("speed") > 0.3);
     // The push protocol brackets a survivable push both ways (bisection from one snapshot):
     // a zero push survives by the 60 s walk above, so each bound is ≥ 0 and finite.
     let p = biped_sim::balance::push_test(&w, &w.params, &start, &Default::default())
         .expect("push moment reached");
     assert!(p.forward_ns > 0.0 && p.backward_ns > 0.0, "{p:?}");
+    // 200 N·s would change the 60 kg robot's speed by 3.3 m/s: beyond any stepping recovery
+    // (SIMBICON on this robot: 47 / 36 N·s, simbicon-anchor.md), so a larger bound is a bug.
     assert!(p.forward_ns < 200.0 && p.backward_ns < 200.0, "{p:?}");
 }
 
@@ -160,6 +166,7 @@ fn tuning_is_identical_for_one_and_two_threads() {
     };
     let (c, d) = (run_on(1), run_on(2));
     assert_eq!(c.params, d.params);
+    // Scenarios per particle: 2 snapshots + 2 pushes (TuneConfig::standard) + the slope.
     assert_eq!(c.evaluations, cfg.particles * cfg.iterations * 5);
 }
 

@@ -38,8 +38,6 @@ pub struct AllocInput<'a> {
     pub limit: [f64; 6],
     /// Joint index (0…5) of the stance hip, whose acceleration is always free.
     pub stance_hip: usize,
-    /// Torques fixed in advance (NaN = computed), N·m; a fixed joint's acceleration is free.
-    pub fixed_tau: [f64; 6],
 }
 
 /// Result of one allocation.
@@ -169,13 +167,6 @@ pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
     acc_known[3 + inp.stance_hip] = false;
     let mut tau_known = [false; 6];
     let mut tau_fixed = [0.0; 6];
-    for j in 0..6 {
-        if inp.fixed_tau[j].is_finite() && j != inp.stance_hip {
-            tau_known[j] = true;
-            tau_fixed[j] = inp.fixed_tau[j].clamp(-inp.limit[j], inp.limit[j]);
-            acc_known[3 + j] = false;
-        }
-    }
     let mut out = AllocOutput::default();
     for round in 0..7 {
         let Some((_, tau)) = solve_partition(inp, &acc_known, &inp.acc, &tau_known, &tau_fixed)
@@ -256,7 +247,6 @@ mod tests {
             acc: want,
             limit: [1e6; 6],
             stance_hip: 0,
-            fixed_tau: [f64::NAN; 6],
         });
         assert_eq!(out.saturated, 0);
         let mut qf = q_contact;
@@ -296,7 +286,6 @@ mod tests {
             acc: want,
             limit: [30.0; 6],
             stance_hip: 0,
-            fixed_tau: [f64::NAN; 6],
         };
         let out = allocate_torques(&inp);
         assert!(

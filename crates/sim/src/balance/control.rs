@@ -70,10 +70,6 @@ pub struct WalkerState {
     pub strikes: u32,
     /// Time the clock has waited at the current reference heel strike, s.
     pub waited_s: f64,
-    /// Filtered generalised contact force the controller uses (`force_filter_s`).
-    pub q_contact_filtered: [f64; NQ],
-    /// Low-passed ankle torques of the loaded feet (`ankle_filter_s`), N·m (right, left).
-    pub ankle_tau_filtered: [f64; 2],
     /// Steps taken.
     pub steps: u64,
 }
@@ -202,8 +198,6 @@ impl Walker {
             offset: [0.0; NJOINT + 1],
             strikes: 0,
             waited_s: 0.0,
-            q_contact_filtered: [f64::NAN; NQ],
-            ankle_tau_filtered: [0.0; 2],
             steps: 0,
         }
     }
@@ -272,18 +266,6 @@ impl Walker {
         let com_local = self.trunk_com_local;
         let mut placement = 0.0;
         let mut alloc = AllocOutput::default();
-        let mut qcf = s.q_contact_filtered;
-        let mut atf = s.ankle_tau_filtered;
-        let k_ankle = if set.ankle_filter_s > 0.0 {
-            (h / set.ankle_filter_s).min(1.0)
-        } else {
-            1.0
-        };
-        let k_filter = if set.force_filter_s > 0.0 {
-            (h / set.force_filter_s).min(1.0)
-        } else {
-            1.0
-        };
         let mut force = |m: &biped_dyn::Model,
                          d: &biped_dyn::Data,
                          _t: f64,
@@ -291,14 +273,7 @@ impl Walker {
                          qd: &[f64; NQ],
                          out: &mut [f64; NQ]| {
             contact_forces(contact, m, d, cdata, out);
-            for i in 0..NQ {
-                qcf[i] = if qcf[i].is_finite() {
-                    qcf[i] + k_filter * (out[i] - qcf[i])
-                } else {
-                    out[i]
-                };
-            }
-            let q_contact = qcf;
+            let q_contact = *out;
             // Foot placement from the COM relative to the stance ankle.
             let com = center_of_mass(m, d);
             let mom = linear_momentum(m, d);
@@ -339,46 +314,14 @@ impl Walker {
             for i in 0..NQ {
                 hh[i] = d.cqd[i] + d.g[i];
             }
-            let mut inp = AllocInput {
+            alloc = allocate_torques(&AllocInput {
                 d: &d.d,
                 h: hh,
                 q_contact,
                 acc,
                 limit,
                 stance_hip: 3 * stance,
-                fixed_tau: [f64::NAN; NJOINT],
-            };
-            let first = allocate_torques(&inp);
-            if k_ankle < 1.0 {
-                let mut any = false;
-                for leg in 0..2 {
-                    let j = 3 * leg + 2;
-                    let want = first.tau[j];
-                    if cdata.feet[leg].normal_n > 0.0 {
-                        atf[leg] =
-                            (atf[leg] + k_ankle * (want - atf[leg])).clamp(-limit[j], limit[j]);
-                        inp.fixed_tau[j] = atf[leg];
-                        any = true;
-                    } else {
-                        atf[leg] = want;
-                    }
-                }
-                alloc = if any {
-                    let mut second = allocate_torques(&inp);
-                    second.demand = first.demand;
-                    for leg in 0..2 {
-                        let j = 3 * leg + 2;
-                        if inp.fixed_tau[j].is_finite() && atf[leg].abs() >= limit[j] {
-                            second.saturated |= 1 << j;
-                        }
-                    }
-                    second
-                } else {
-                    first
-                };
-            } else {
-                alloc = first;
-            }
+            });
             for j in 0..NJOINT {
                 out[3 + j] += alloc.tau[j];
             }
@@ -402,8 +345,6 @@ impl Walker {
         }
         info.alloc = alloc;
         info.placement_rad = placement;
-        s.q_contact_filtered = qcf;
-        s.ankle_tau_filtered = atf;
         // Heel strike of the swing foot (contact evaluated at the step's start).
         let load = ws.contact.feet[swing].normal_n;
         let since = t - s.last_strike_s;

@@ -196,15 +196,6 @@ pub struct BalanceSettings {
     /// When the reference reaches a heel strike before the foot lands, the clock waits for
     /// the contact up to this long, s.
     pub max_wait_s: f64,
-    /// Time constant of the first-order filter on the measured foot forces the controller
-    /// uses, s (a force-sensor filter; 0 = the raw force of the step).
-    pub force_filter_s: f64,
-    /// Time constant of the first-order filter on the torque of an ankle whose foot is on
-    /// the ground, s (0 = computed torque there too). A foot of 3.5e-3 kg·m² on a stiff
-    /// ground makes the computed-torque loop through the contact chatter at the step rate;
-    /// the loaded ankles instead apply their low-passed computed torque, and the other joints
-    /// are solved with that torque known.
-    pub ankle_filter_s: f64,
 }
 
 impl Default for BalanceSettings {
@@ -217,8 +208,6 @@ impl Default for BalanceSettings {
             toe_off_phase: 0.635,
             strike_window_phase: 0.8,
             max_wait_s: 0.15,
-            force_filter_s: 0.0,
-            ankle_filter_s: 0.0,
         }
     }
 }
@@ -226,14 +215,7 @@ impl Default for BalanceSettings {
 impl BalanceSettings {
     /// Checks every value.
     pub fn validate(&self) -> Result<(), SimError> {
-        for (i, l) in self.torque_limit_nm.iter().enumerate() {
-            if !(l.is_finite() && *l > 0.0) {
-                return Err(SimError::BadSetting {
-                    field: format!("torque_limit_nm[{i}] ({})", JOINT_NAMES[i]),
-                    message: format!("must be a finite number > 0 N·m, got {l}"),
-                });
-            }
-        }
+        crate::pd::validate_torque_limits(&self.torque_limit_nm)?;
         for (field, v, lo, hi) in [
             ("balance.strike_load_n", self.strike_load_n, 0.0, 1e4),
             (
@@ -251,8 +233,6 @@ impl BalanceSettings {
                 1.0,
             ),
             ("balance.max_wait_s", self.max_wait_s, -1e-12, 1.0),
-            ("balance.force_filter_s", self.force_filter_s, -1e-12, 0.1),
-            ("balance.ankle_filter_s", self.ankle_filter_s, -1e-12, 0.1),
         ] {
             if !(v.is_finite() && v > lo && v <= hi) {
                 return Err(SimError::BadSetting {

@@ -100,7 +100,6 @@ pub fn summary_json(
             "ground_stiffness_n_per_m1_5": w.plant.contact.params.stiffness_n_per_m1_5,
             "ground_dissipation_s_per_m": w.plant.contact.params.dissipation_s_per_m,
             "slope_deg": w.plant.contact.ground.slope_rad.to_degrees(),
-            "ankle_filter_s": w.settings.ankle_filter_s,
             "torque_limits": "planned within the limits by the controller's allocation (no actuator clip acts)",
         },
     })
