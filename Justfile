@@ -36,3 +36,7 @@ walk-balanced:
 # Robustness table of the free walk (docs/walking.md)
 walk-robustness:
     cargo xtask walk --mode balanced --seconds 10 --robustness
+
+# Design sweep: thigh x shank length, workspace and sizing (docs/sweeps.md)
+sweep:
+    cargo xtask sweep --spec fixtures/sweeps/legs.json --out target/sweep/legs

@@ -36,7 +36,7 @@ pub struct Args {
     /// at least 1 and at most 200).
     #[arg(long)]
     pub cli_runs: Option<u64>,
-    /// Only seeds of this kind: robot, chain, storage, csv, loads, osim.
+    /// Only seeds of this kind: robot, chain, storage, csv, loads, osim, sweep.
     #[arg(long)]
     pub only: Option<String>,
     /// Binary run for the command-line sample (default: this one).
@@ -101,6 +101,7 @@ fn command(seed: &Seed, file: &Path, out: &Path, alt: bool) -> Option<Vec<OsStri
             a.push("--osim".into());
             a
         }
+        Target::SweepSpec => v(&["sweep", "--list", "--spec"]),
         Target::Csv => return None,
     };
     args.push(f);
@@ -113,7 +114,7 @@ fn command(seed: &Seed, file: &Path, out: &Path, alt: bool) -> Option<Vec<OsStri
 
 fn extension(t: Target) -> &'static str {
     match t {
-        Target::Robot | Target::Chain => "json",
+        Target::Robot | Target::Chain | Target::SweepSpec => "json",
         Target::Storage => "mot",
         Target::Csv => "csv",
         Target::ExternalLoads => "xml",
@@ -137,9 +138,10 @@ pub fn run(args: &Args) -> Result<()> {
             "csv" => Target::Csv,
             "loads" => Target::ExternalLoads,
             "osim" => Target::Osim,
+            "sweep" => Target::SweepSpec,
             _ => {
                 return Err(bad(format!(
-                    "--only {only:?}: expected robot, chain, storage, csv, loads or osim"
+                    "--only {only:?}: expected robot, chain, storage, csv, loads, osim or sweep"
                 )));
             }
         };

@@ -19,6 +19,8 @@ mod pso_bench;
 mod report;
 mod reproduce;
 mod sizing;
+mod sweep;
+mod sweep_out;
 mod walk;
 mod walk_balanced;
 mod walk_balanced_figures;
@@ -62,6 +64,8 @@ enum Cmd {
     Sizing(sizing::Args),
     /// Fuzz every parser and command path with mutated real inputs (issue 13).
     Fuzz(fuzz::Args),
+    /// Design sweep over robot variants: grid/Sobol/LHS, shards, resume, merge (docs/sweeps.md).
+    Sweep(sweep::Args),
     /// Walking simulation: PD tracking with online PSO gains (report §4.1, §4.3), report or supported mode.
     Walk(walk::Args),
 }
@@ -89,6 +93,7 @@ fn main() -> ExitCode {
         Cmd::Sizing(a) => sizing::run(&a),
         Cmd::Walk(a) => walk::run(&a),
         Cmd::Fuzz(a) => fuzz::run(&a),
+        Cmd::Sweep(a) => sweep::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

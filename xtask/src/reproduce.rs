@@ -29,7 +29,7 @@ pub fn run(args: &Args) -> Result<()> {
     let mut rep = Report::new(&args.out, args.quick)?;
     crate::sizing::set_reproduce_motion(args.motion.clone());
     type Scenario = fn(&mut Report) -> Result<()>;
-    let scenarios: [(&str, Scenario); 8] = [
+    let scenarios: [(&str, Scenario); 9] = [
         ("FK example", crate::fk::reproduce),
         ("workspace", crate::workspace::reproduce),
         ("gait", crate::gait::reproduce),
@@ -38,6 +38,7 @@ pub fn run(args: &Args) -> Result<()> {
         ("PSO", crate::pso_bench::reproduce),
         ("walking", crate::walk::reproduce),
         ("free walking", crate::walk_balanced::reproduce),
+        ("sweep", crate::sweep::reproduce),
     ];
     let pb = cli::progress(scenarios.len() as u64, "reproduce");
     for (name, scenario) in scenarios {

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use biped_kin::{Chain, Workspace, WorkspaceConfig, sample_workspace, workspace::default_voxel};
+use biped_kin::{Chain, Workspace};
 use biped_model::Robot;
-use serde_json::json;
+use biped_scenario::WorkspaceRequest;
+use biped_scenario::workspace::{WorkspaceSummary, workspace_of_chain};
 
 use crate::cli::{self, bad};
 use crate::plot::{self, Figure, Panel, Series};
@@ -50,19 +51,9 @@ fn chain_from(args: &Args) -> Result<Chain> {
     Ok(Chain::new(&robot.leg_chain))
 }
 
-/// JSON of a workspace result.
+/// JSON of a workspace result (the library's typed summary, `biped_scenario::workspace`).
 pub fn to_json(ws: &Workspace, chain: &Chain) -> serde_json::Value {
-    json!({
-        "samples": ws.samples,
-        "seed": ws.seed,
-        "min": ws.min,
-        "max": ws.max,
-        "volume": ws.volume,
-        "unit": chain.unit.as_str(),
-        "voxel": ws.voxel,
-        "occupied_voxels": ws.occupied_voxels,
-        "chain": chain.name,
-    })
+    serde_json::to_value(WorkspaceSummary::new(ws, chain)).unwrap_or_default()
 }
 
 /// Runs `cargo xtask workspace`.
@@ -71,14 +62,12 @@ pub fn run(args: &Args) -> Result<()> {
     if args.samples == 0 {
         return Err(bad("--samples: must be at least 1"));
     }
-    let voxel = args.voxel.unwrap_or_else(|| default_voxel(&chain));
-    let cfg = WorkspaceConfig {
+    let req = WorkspaceRequest {
         samples: args.samples,
         seed: args.seed,
-        voxel,
-        keep_points: args.out.is_some(),
+        voxel_m: args.voxel,
     };
-    let ws = sample_workspace(&chain, &cfg).map_err(bad)?;
+    let ws = workspace_of_chain(&chain, &req, args.out.is_some()).map_err(bad)?;
     let j = to_json(&ws, &chain);
     if let Some(dir) = &args.out {
         cli::ensure_dir(dir)?;
@@ -163,13 +152,12 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
     let n = rep.number("ws.samples")?.f64()? as usize;
     let robot = Robot::default_robot()?;
     let chain = Chain::new(&robot.leg_chain);
-    let cfg = WorkspaceConfig {
+    let req = WorkspaceRequest {
         samples: n,
         seed: 1,
-        voxel: 0.02,
-        keep_points: true,
+        voxel_m: Some(0.02),
     };
-    let ws = sample_workspace(&chain, &cfg)?;
+    let ws = workspace_of_chain(&chain, &req, true)?;
     figures(&ws, &chain, &rep.out, "workspace")?;
     let ids = [
         ("ws.x_min_mm", 0, true),

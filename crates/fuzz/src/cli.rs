@@ -88,9 +88,13 @@ pub fn run_cli(bin: &Path, args: &[OsString], limit: Duration) -> Result<CliVerd
                     });
                 }
             }
-            if stdout.trim_start().starts_with('{')
-                && serde_json::from_str::<serde_json::Value>(&stdout).is_err()
-            {
+            // One JSON document, or JSON lines (`sweep --list`).
+            let json_ok = serde_json::from_str::<serde_json::Value>(&stdout).is_ok()
+                || stdout
+                    .lines()
+                    .filter(|l| !l.trim().is_empty())
+                    .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok());
+            if stdout.trim_start().starts_with('{') && !json_ok {
                 return Err(Problem {
                     kind: "bad JSON",
                     detail: line(),

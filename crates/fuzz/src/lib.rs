@@ -21,12 +21,15 @@ pub mod campaign;
 pub mod cli;
 mod error;
 pub mod mutate;
+mod seeds;
+mod sweep_target;
 pub mod targets;
 
 pub use campaign::{Config, Counts, Finding, Summary, input, run_campaign};
 pub use cli::{CliVerdict, run_cli};
 pub use error::FuzzError;
-pub use targets::{Context, Problem, Seed, Target, Verdict, seeds};
+pub use seeds::seeds;
+pub use targets::{Context, Problem, Seed, Target, Verdict};
 
 /// A printable table of a campaign's counts and findings.
 pub fn report(s: &Summary) -> String {

@@ -87,7 +87,7 @@ impl LoadMapping {
 
     /// Reads an ExternalLoads file.
     pub fn from_external_loads(path: &Path) -> Result<Self, GaitError> {
-        let text = std::fs::read_to_string(path).map_err(|source| GaitError::Io {
+        let text = biped_model::read_text(path).map_err(|source| GaitError::Io {
             path: path.to_path_buf(),
             source,
         })?;

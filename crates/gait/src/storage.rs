@@ -64,7 +64,7 @@ struct Declared {
 
 /// Reads a Storage file.
 pub fn read_storage(path: &Path, opts: &ReadOptions) -> Result<Table, GaitError> {
-    let text = std::fs::read_to_string(path).map_err(|source| GaitError::Io {
+    let text = biped_model::read_text(path).map_err(|source| GaitError::Io {
         path: path.to_path_buf(),
         source,
     })?;

@@ -14,11 +14,13 @@
 
 mod chain;
 mod error;
+mod read;
 mod robot;
 
 pub use chain::{ChainDesc, DhConvention, JointDesc, LengthUnit};
 pub use chain::{MAX_CHAIN_ANGLE_RAD, MAX_CHAIN_LENGTH};
 pub use error::ModelError;
+pub use read::{MAX_INPUT_BYTES, read_text};
 pub use robot::{ContactGeometry, Robot, Segment, Segments};
 
 /// The default robot description, `fixtures/robot.json`, embedded at compile time.

@@ -141,7 +141,7 @@ impl Robot {
 
     /// Reads, parses and validates a robot file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        let text = crate::read_text(path).map_err(|source| ModelError::Io {
             path: path.to_path_buf(),
             source,
         })?;

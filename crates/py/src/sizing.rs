@@ -53,7 +53,7 @@ fn sizing<'py>(
     let r = robot_or_default(robot)?;
     let catalogue = match &motors {
         Some(p) => {
-            let text = std::fs::read_to_string(p).py()?;
+            let text = biped_model::read_text(p).py()?;
             Catalogue::from_json_str(&text, &p.display().to_string()).py()?
         }
         None => Catalogue::default_catalogue().py()?,

@@ -126,7 +126,7 @@ pub struct OsimModel {
 impl OsimModel {
     /// Reads and parses an `.osim` file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, SizingError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SizingError::Io {
+        let text = biped_model::read_text(path).map_err(|source| SizingError::Io {
             path: path.to_path_buf(),
             source,
         })?;

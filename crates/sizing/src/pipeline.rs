@@ -76,7 +76,7 @@ pub struct HumanId {
 
 /// Reads the ExternalLoads map and checks that it names feet.
 pub fn foot_mapping(loads: &Path) -> Result<LoadMapping, SizingError> {
-    let text = std::fs::read_to_string(loads).map_err(|source| SizingError::Io {
+    let text = biped_model::read_text(loads).map_err(|source| SizingError::Io {
         path: loads.to_path_buf(),
         source,
     })?;

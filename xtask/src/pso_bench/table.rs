@@ -253,8 +253,8 @@ pub const ROWS: &[(&str, &str, &str)] = &[
 /// pyswarms' committed figures: `results[config][function]`.
 pub fn pyswarms_fixture() -> Result<Value> {
     let path = cli::fixture("pso/pyswarms_settings.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let text =
+        biped_model::read_text(&path).with_context(|| format!("cannot read {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| format!("{} is not valid JSON", path.display()))
 }
 

@@ -18,7 +18,7 @@ use biped_gait::{
 use biped_model::Robot;
 use biped_sizing::{
     Catalogue, DEFAULT_SAFETY_FACTOR, Fea, HumanInputs, RobotRecord, Sizing, SizingError,
-    SizingOptions, embedded_record, human_inverse_dynamics, scale_human_record, size_robot,
+    SizingOptions, human_inverse_dynamics, scale_human_record, size_robot,
 };
 use serde_json::{Value, json};
 
@@ -117,7 +117,7 @@ pub(crate) fn fea(rep: Option<&Report>) -> Result<Fea> {
         },
         // Report §1.4 (fixtures/report_numbers.json fea.*).
         None => {
-            let text = std::fs::read_to_string(cli::fixture("report_numbers.json"))?;
+            let text = biped_model::read_text(cli::fixture("report_numbers.json"))?;
             let v: Vec<Value> = serde_json::from_str(&text)?;
             let get = |id: &str| {
                 v.iter()
@@ -184,7 +184,7 @@ fn robot_table(rec: &RobotRecord, s: &Sizing) -> Result<Table> {
 pub(crate) fn catalogue(args: &Args) -> Result<Catalogue> {
     Ok(match &args.motors {
         Some(p) => Catalogue::from_json_str(
-            &std::fs::read_to_string(p)
+            &biped_model::read_text(p)
                 .map_err(|e| cli::bad(format!("cannot read {}: {e}", p.display())))?,
             &p.display().to_string(),
         )
@@ -270,7 +270,8 @@ pub fn compute(args: &Args, rep: Option<&Report>) -> Result<Outcome> {
             let (r, l) = force_strides(&hid.grf);
             scale_human_record(&hid, &robot, r, l).map_err(user)?
         }
-        _ => embedded_record(&robot, 200.0, 3).map_err(user)?,
+        // The embedded gait: the same record a sweep variant's sizing uses.
+        _ => biped_scenario::sizing::gait_record(&robot, 1.0).map_err(cli::bad)?,
     };
     let sizing = size_robot(&robot, &rec, &opt).map_err(user)?;
     let table = robot_table(&rec, &sizing)?;
@@ -281,28 +282,9 @@ pub fn compute(args: &Args, rep: Option<&Report>) -> Result<Outcome> {
     })
 }
 
-/// The JSON result of issue 6.
+/// The JSON result of issue 6 (`biped_scenario::sizing_json`, shared with the sweep).
 pub fn to_json(s: &Sizing, sf: f64) -> Value {
-    let peaks: serde_json::Map<String, Value> = s
-        .joints
-        .iter()
-        .map(|j| (j.joint.clone(), cli::num(j.peak_nm)))
-        .collect();
-    let mut peaks = peaks;
-    peaks.insert("ankle_per_motor".into(), cli::num(s.ankle_per_motor_nm));
-    let m = &s.robot_motor;
-    json!({
-        "source": s.source,
-        "peaks_nm": peaks,
-        "residuals_peak": {"pelvis_tx_force_n": cli::num(s.residual_peaks[0]), "pelvis_ty_force_n": cli::num(s.residual_peaks[1]), "trunk_moment_nm": cli::num(s.residual_peaks[2])},
-        "motor": {"name": m.motor, "peak_nm": cli::num(m.motor_peak_nm), "required_nm": cli::num(m.required_nm), "envelope_margin": cli::num(m.envelope_margin), "continuous_ok": m.continuous_ok,
-                  "per_joint": s.choices.iter().map(|c| json!({"joint": c.joint, "motor": c.motor, "peak_nm": cli::num(c.motor_peak_nm), "required_nm": cli::num(c.required_nm)})).collect::<Vec<_>>()},
-        "safety_factor": cli::num(sf),
-        "bracket_stress_mpa": {"hip": cli::num(s.hip_bracket.stress_mpa), "knee": cli::num(s.knee_bracket.stress_mpa), "proof_strength_316_mpa": biped_sizing::PROOF_STRENGTH_316_MPA,
-                               "hip_safety_factor": cli::num(s.hip_bracket.safety_factor), "knee_safety_factor": cli::num(s.knee_bracket.safety_factor),
-                               "note": "linear scaling of the report's finite-element result (80 N·m → 37.538 / 36.991 MPa), not a new analysis"},
-        "joints": s.joints.iter().map(|j| json!({"joint": j.joint, "peak_nm": cli::num(j.peak_nm), "peak_signed_nm": cli::num(j.peak_signed_nm), "rms_nm": cli::num(j.rms_nm), "peak_speed_rad_s": cli::num(j.peak_speed_rad_s), "peak_power_w": cli::num(j.peak_power_w), "strides": j.cycle.n_strides})).collect::<Vec<_>>(),
-    })
+    biped_scenario::sizing_json(s, sf)
 }
 
 /// `cargo xtask sizing`.
