@@ -258,6 +258,22 @@ mod tests {
     }
 
     #[test]
+    fn report_fea_is_the_reports() -> Result<(), Box<dyn std::error::Error>> {
+        // Source: fixtures/report_numbers.json (report §1.4), which `reproduce` reads.
+        let v: Vec<Value> =
+            serde_json::from_str(include_str!("../../../fixtures/report_numbers.json"))?;
+        let get = |id: &str| {
+            v.iter()
+                .find(|n| n["id"] == id)
+                .and_then(|n| n["value"].as_f64())
+        };
+        assert_eq!(get("fea.torque_nm"), Some(REPORT_FEA.torque_nm));
+        assert_eq!(get("fea.hip_stress_mpa"), Some(REPORT_FEA.hip_stress_mpa));
+        assert_eq!(get("fea.knee_stress_mpa"), Some(REPORT_FEA.knee_stress_mpa));
+        Ok(())
+    }
+
+    #[test]
     fn a_named_motor_is_checked_not_chosen() -> Result<(), ScenarioError> {
         let robot = Robot::default_robot()?;
         let cat = Catalogue::default_catalogue()?;
