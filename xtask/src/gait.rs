@@ -8,12 +8,13 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use biped_gait::{
-    DEFAULT_MIN_PHASE_S, FootEvents, GaitError, Grf, LegLengths, MEAN_STRIDE_STO, MeanCycle,
-    ReadOptions, ReferenceTrajectory, Scaling, StanceGrf, Stride, Table, events_from_force,
-    events_from_kinematics, mean_sd_of, normalise_interval, parse_storage, read_storage,
-    stride_stats, strides, strides_within,
+    DEFAULT_MIN_PHASE_S, GaitError, Grf, MEAN_STRIDE_STO, MeanCycle, ReadOptions,
+    ReferenceTrajectory, Scaling, StanceGrf, events_from_force, parse_storage, read_storage,
+    stride_stats, strides,
 };
-use serde_json::{Value, json};
+use serde_json::json;
+
+use biped_scenario::gait::{JOINTS, analyse, cycles, gait_json};
 
 use crate::cli;
 use crate::report::Report;
@@ -50,106 +51,8 @@ pub struct Args {
     pub threshold_n: f64,
 }
 
-const JOINTS: [&str; 3] = ["hip_flexion", "knee_angle", "ankle_angle"];
-
 fn bad(e: GaitError) -> anyhow::Error {
     cli::bad(e)
-}
-
-/// Events, strides and statistics of both feet.
-pub struct Analysis {
-    /// Right then left events.
-    pub events: [FootEvents; 2],
-    /// Right then left strides (complete, from the events' record).
-    pub strides: [Vec<Stride>; 2],
-    /// Mean stance fraction per foot, if any stride had a toe-off.
-    pub stance: [Option<f64>; 2],
-    /// Mean stride time over both feet (s), if any stride.
-    pub stride_time_s: Option<f64>,
-    /// "force" or "kinematics".
-    pub source: &'static str,
-}
-
-/// Finds the events (force if given, else kinematics) and their statistics.
-pub fn analyse(ik: &Table, grf: Option<&Grf>, cutoff_hz: f64) -> Result<Analysis> {
-    let (events, source) = match grf {
-        Some(g) => (
-            [
-                events_from_force(
-                    &g.time,
-                    &g.right.vertical_n(),
-                    g.threshold_n,
-                    DEFAULT_MIN_PHASE_S,
-                ),
-                events_from_force(
-                    &g.time,
-                    &g.left.vertical_n(),
-                    g.threshold_n,
-                    DEFAULT_MIN_PHASE_S,
-                ),
-            ],
-            "force",
-        ),
-        None => {
-            let legs = LegLengths::from_robot(&biped_model::Robot::default_robot()?);
-            (
-                [
-                    events_from_kinematics(ik, "r", &legs, cutoff_hz).map_err(bad)?,
-                    events_from_kinematics(ik, "l", &legs, cutoff_hz).map_err(bad)?,
-                ],
-                "kinematics",
-            )
-        }
-    };
-    let st = [strides(&events[0]), strides(&events[1])];
-    let stance = [
-        stride_stats(&st[0], "right")
-            .ok()
-            .map(|s| s.stance_fraction),
-        stride_stats(&st[1], "left").ok().map(|s| s.stance_fraction),
-    ];
-    let all: Vec<f64> = st.iter().flatten().map(Stride::duration_s).collect();
-    let stride_time_s = (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64);
-    Ok(Analysis {
-        events,
-        strides: st,
-        stance,
-        stride_time_s,
-        source,
-    })
-}
-
-/// The JSON of the issue: strides, heel strikes, stance fraction, stride time.
-pub fn summary_json(a: &Analysis) -> Value {
-    let opt = |v: Option<f64>| v.map_or(Value::Null, cli::num);
-    json!({
-        "strides": {"right": a.strides[0].len(), "left": a.strides[1].len()},
-        "heel_strikes_s": {"right": a.events[0].heel_strikes_s, "left": a.events[1].heel_strikes_s},
-        "stance_fraction": {"right": opt(a.stance[0]), "left": opt(a.stance[1])},
-        "stride_time_s": opt(a.stride_time_s),
-    })
-}
-
-/// Normalised cycles (101 points) of each joint over the strides inside the IK record:
-/// mean ± SD when at least two, the single stride otherwise.
-pub fn cycles(ik: &Table, a: &Analysis) -> Result<Vec<(String, MeanCycle)>> {
-    let mut out = Vec::new();
-    for (k, side) in ["r", "l"].iter().enumerate() {
-        let inside = strides_within(&ik.time, &a.strides[k]);
-        if inside.is_empty() {
-            continue;
-        }
-        for j in JOINTS {
-            let name = format!("{j}_{side}");
-            let x = ik.column(&name).map_err(bad)?;
-            let curves: Vec<Vec<f64>> = inside
-                .iter()
-                .map(|s| normalise_interval(&ik.time, x, s.start_s, s.end_s, 101))
-                .collect();
-            out.push((name, mean_sd_of(&curves)));
-        }
-    }
-    Ok(out)
 }
 
 fn cycles_csv(c: &[(String, MeanCycle)]) -> String {
@@ -180,15 +83,15 @@ pub fn run(args: &Args) -> Result<()> {
         None if args.loads.is_some() => return Err(cli::bad("--loads needs --grf")),
         None => None,
     };
-    let a = analyse(&ik, grf.as_ref(), args.cutoff_hz)?;
+    let a = analyse(&ik, grf.as_ref(), args.cutoff_hz).map_err(cli::bad)?;
     cli::ensure_dir(&args.out)?;
     fig_4_2(&ik, args.cutoff_hz, &args.out, "gait_angles_velocities")?;
-    let c = cycles(&ik, &a)?;
+    let c = cycles(&ik, &a).map_err(cli::bad)?;
     if !c.is_empty() {
         cli::write_atomic(&args.out.join("gait_cycles.csv"), cycles_csv(&c).as_bytes())?;
         cycles_figure(&c, &args.out, "gait_cycles")?;
     }
-    let js = summary_json(&a);
+    let js = gait_json(&a);
     cli::write_atomic(
         &args.out.join("gait.json"),
         (serde_json::to_string_pretty(&js)? + "\n").as_bytes(),

@@ -13,16 +13,16 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
-use biped_pso::UpdateForm;
-use biped_sim::{
-    Derivative, JOINT_NAMES, Mode, Plant, PlantConfig, Recorder, Scheme, WalkConfig, WalkOutcome,
-    describe_fall, walk,
+use biped_scenario::ScenarioError;
+use biped_scenario::walk_report::{
+    ReportWalk, ReportWalkRequest, gbest_settled_s, near_best_fraction, report_walk,
+    report_walk_json,
 };
-use serde_json::{Value, json};
+use biped_sim::{JOINT_NAMES, Mode, describe_fall};
+use serde_json::Value;
 
 use crate::cli::{self, bad};
 use crate::report::Report;
@@ -135,168 +135,40 @@ impl Args {
     }
 }
 
-/// A finished walk with what it needs for outputs.
-pub(crate) struct Run {
-    /// The plant that ran.
-    pub plant: Plant,
-    /// The walk's settings.
-    pub cfg: WalkConfig,
-    /// What happened.
-    pub out: WalkOutcome,
-    /// The recorded series.
-    pub table: biped_gait::Table,
-    /// Wall time of the walk, s.
-    pub wall_s: f64,
+/// A finished walk with what it needs for outputs (`biped_scenario::walk_report`).
+pub(crate) type Run = ReportWalk;
+
+impl Args {
+    /// The library request of these flags.
+    fn request(&self) -> ReportWalkRequest {
+        ReportWalkRequest {
+            mode: self.mode.clone(),
+            pso: self.pso.clone(),
+            update: self.update.clone(),
+            derivative: self.derivative.clone(),
+            seconds: self.seconds,
+            seed: self.seed,
+            window_ms: self.window_ms,
+            advance_ms: self.advance_ms,
+            record_every: self.record_every,
+        }
+    }
 }
 
-fn parse(args: &Args) -> Result<(PlantConfig, WalkConfig)> {
-    let mode = match args.mode.as_str() {
-        "report" => Mode::Report,
-        "supported" => Mode::Supported,
-        m => {
-            return Err(bad(format!(
-                "--mode {m:?}: expected `report`, `supported` or `balanced`"
-            )));
-        }
-    };
-    let scheme = match args.pso.as_str() {
-        "online" => Scheme::Online,
-        "snapshot" => Scheme::Snapshot,
-        p => return Err(bad(format!("--pso {p:?}: expected `online` or `snapshot`"))),
-    };
-    let update = match args.update.as_str() {
-        "printed" => UpdateForm::Printed,
-        "standard" => UpdateForm::Standard,
-        u => {
-            return Err(bad(format!(
-                "--update {u:?}: expected `printed` or `standard`"
-            )));
-        }
-    };
-    let mut pc = PlantConfig::report(mode);
-    pc.pd.derivative = match args.derivative.as_str() {
-        "fd" => Derivative::FiniteDifference,
-        "measured" => Derivative::Measured,
-        d => {
-            return Err(bad(format!(
-                "--derivative {d:?}: expected `fd` or `measured`"
-            )));
-        }
-    };
-    let cfg = WalkConfig {
-        scheme,
-        update,
-        window_s: args.window_ms * 1e-3,
-        advance_s: args.advance_ms * 1e-3,
-        ..WalkConfig::report(args.seconds, args.seed)
-    };
-    cfg.validate(pc.dt_s).map_err(bad)?;
-    if args.record_every == 0 {
-        return Err(bad("--record-every must be >= 1"));
+/// Bad flags exit 2; a failure of the simulation itself exits 1.
+fn scenario_error(e: ScenarioError) -> anyhow::Error {
+    match e {
+        ScenarioError::Spec { .. } | ScenarioError::Invalid(_) => bad(e),
+        other => anyhow::Error::new(other),
     }
-    Ok((pc, cfg))
 }
 
 fn simulate(args: &Args) -> Result<Run> {
-    let (pc, cfg) = parse(args)?;
-    let plant = Plant::with_config(pc)?;
-    let mut rec = Recorder::new(&plant.target, args.record_every);
-    let t0 = Instant::now();
-    let out = walk(&plant, &cfg, &mut rec)?;
-    let wall_s = t0.elapsed().as_secs_f64();
-    let table = rec.to_table("walk")?;
-    drop(rec);
-    Ok(Run {
-        plant,
-        cfg,
-        out,
-        table,
-        wall_s,
-    })
-}
-
-/// Time after which the global best no longer changed (end of the last iteration that
-/// moved it), s; `None` without iterations.
-fn gbest_settled_s(out: &WalkOutcome) -> Option<f64> {
-    let its = &out.iterations;
-    let first = its.first()?;
-    let mut t = first.t_end_s;
-    for w in its.windows(2) {
-        if w[1].best_x != w[0].best_x {
-            t = w[1].t_end_s;
-        }
-    }
-    Some(t)
-}
-
-/// Fraction of the last iteration's particles whose left-hip K_P is within 5 of the global best.
-fn near_best_fraction(out: &WalkOutcome) -> Option<f64> {
-    let last = out.iterations.last()?;
-    let g = last.best_x[3];
-    let n = last
-        .positions
-        .chunks_exact(12)
-        .filter(|x| (x[3] - g).abs() <= 5.0)
-        .count();
-    Some(n as f64 / (last.positions.len() / 12) as f64)
+    report_walk(&args.request()).map_err(scenario_error)
 }
 
 fn summary(r: &Run) -> Value {
-    let o = &r.out;
-    let rms = o.stats.rms_error_rad();
-    let rms_rate = o.stats.rms_rate_error_radps();
-    let clip = o.stats.clipped_fraction();
-    let per_joint = |v: [f64; 6], f: fn(f64) -> f64| {
-        let mut m = serde_json::Map::new();
-        for (n, x) in JOINT_NAMES.iter().zip(v) {
-            m.insert((*n).into(), cli::num(f(x)));
-        }
-        Value::Object(m)
-    };
-    let res_rms = o.stats.rms_residual();
-    let res_peak = o.stats.peak_residual();
-    json!({
-        "mode": r.plant.config.mode.name(),
-        "pso": r.cfg.scheme.name(),
-        "pso_update": match r.cfg.update { UpdateForm::Printed => "printed", UpdateForm::Standard => "standard" },
-        "fell": o.fall.is_some(),
-        "fall_time_s": o.fall.map(|f| cli::num(f.0)).unwrap_or(Value::Null),
-        "fall_reason": o.fall.map(|f| Value::String(f.1.describe())).unwrap_or(Value::Null),
-        "distance_m": cli::num(o.distance_m()),
-        "mean_speed_mps": cli::num(o.mean_speed_mps()),
-        "reference_speed_mps": cli::num(r.plant.target.reference().speed_mps()),
-        "rms_deg": per_joint(rms, f64::to_degrees),
-        "max_deg": per_joint(o.stats.max_error_rad(), f64::to_degrees),
-        "rms_rate_degps": per_joint(rms_rate, f64::to_degrees),
-        "torque_clipped_fraction": per_joint(clip, |x| x),
-        "diverged_particles": o.diverged_particles,
-        "fallen_rollouts": o.fallen_rollouts,
-        "live_divergences": o.live_divergences,
-        "divergence_notes": o.divergence_notes,
-        "aborted": o.aborted,
-        "steps": o.steps,
-        "simulated_s": cli::num(o.simulated_s()),
-        "wall_s": cli::num(r.wall_s),
-        "iterations": o.iterations.len(),
-        "gbest_settled_s": gbest_settled_s(o).map(cli::num).unwrap_or(Value::Null),
-        "near_best_fraction_left_hip_kp": near_best_fraction(o).map(cli::num).unwrap_or(Value::Null),
-        "final_gains": { "kp": o.final_gains.kp.to_vec(), "kd": o.final_gains.kd.to_vec() },
-        "best_cost": o.iterations.last().map(|i| cli::num(i.best_cost)).unwrap_or(Value::Null),
-        "mean_loss": cli::num(o.stats.mean_loss()),
-        "residual": if r.plant.config.mode == Mode::Supported { json!({
-            "rms": { "x_N": cli::num(res_rms[0]), "y_N": cli::num(res_rms[1]), "pitch_Nm": cli::num(res_rms[2]) },
-            "peak": { "x_N": cli::num(res_peak[0]), "y_N": cli::num(res_peak[1]), "pitch_Nm": cli::num(res_peak[2]) },
-        }) } else { Value::Null },
-        "settings": {
-            "dt_s": r.plant.dt(), "integrator": format!("{:?}", r.plant.config.method),
-            "derivative": r.plant.config.pd.derivative.name(),
-            "torque_limit_nm": r.plant.config.pd.torque_limit_nm[0],
-            "loss_alpha": r.plant.config.loss.alpha, "loss_beta": r.plant.config.loss.beta,
-            "particles": r.cfg.particles, "iteration_budget": r.cfg.iterations,
-            "window_s": r.cfg.window_s, "advance_s": r.cfg.advance_s, "seed": r.cfg.seed,
-            "threads": rayon::current_num_threads(),
-        },
-    })
+    report_walk_json(r)
 }
 
 /// Runs `cargo xtask walk`.

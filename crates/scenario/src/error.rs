@@ -17,12 +17,18 @@ pub enum ScenarioError {
         /// What is wrong and what would be right.
         message: String,
     },
+    /// A setting (flag) of a request is invalid; the message names it.
+    #[error("{0}")]
+    Invalid(String),
     /// The robot description of a variant is invalid.
     #[error(transparent)]
     Model(#[from] biped_model::ModelError),
     /// Kinematics failed.
     #[error(transparent)]
     Kin(#[from] biped_kin::KinError),
+    /// Gait data could not be analysed.
+    #[error(transparent)]
+    Gait(#[from] biped_gait::GaitError),
     /// Sizing failed.
     #[error(transparent)]
     Sizing(#[from] biped_sizing::SizingError),

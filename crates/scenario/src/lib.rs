@@ -1,5 +1,5 @@
 //! `biped-scenario`: the analyses an engineer runs on one robot, as library calls with typed
-//! results — the Monte Carlo workspace (report §2.3, eq. 2.6), motor sizing by inverse
+//! results — the gait analysis of a recording (report §1.3), the Monte Carlo workspace (report §2.3, eq. 2.6), motor sizing by inverse
 //! dynamics (report §1.3–1.4, eq. 3.26) and the balanced free walk (issue 10) — and the
 //! design sweep that runs them over many robot variants (issue 13).
 //!
@@ -8,9 +8,11 @@
 //! one robot. `xtask` keeps flags, files, figures and progress bars; nothing here prints.
 
 pub mod error;
+pub mod gait;
 pub mod sizing;
 pub mod sweep;
 pub mod walk;
+pub mod walk_report;
 pub mod workspace;
 
 pub use error::ScenarioError;
