@@ -51,6 +51,19 @@ def cli():
 
 
 @pytest.fixture(scope="session")
+def cli_run():
+    """Runs the CLI with the given arguments (files as output); returns its stdout."""
+
+    def run(*args):
+        out = subprocess.run(_xtask_cmd() + list(args), cwd=ROOT, capture_output=True, text=True)
+        if out.returncode != 0:
+            raise RuntimeError(f"xtask {' '.join(args)} failed ({out.returncode}): {out.stderr.strip()}")
+        return out.stdout
+
+    return run
+
+
+@pytest.fixture(scope="session")
 def cli_error():
     """Runs the CLI expecting failure; returns (exit code, the error line without 'error: ')."""
 

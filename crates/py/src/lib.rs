@@ -8,7 +8,8 @@
 //! - [`dynamics`]: `mass_matrix`, `bias`, `forward_dynamics`, `inverse_dynamics` at one state
 //!   or over an (n × 9) trajectory, `contact_forces` (report eq. 3.26–3.29);
 //! - [`storage`]: OpenSim Storage files (`read_storage`, `write_storage`);
-//! - [`sizing`], [`walk`], [`pso`]: motor sizing, the walking simulation, the particle swarm.
+//! - [`sizing`], [`walk`], [`pso`]: motor sizing, the walking simulation, the particle swarm;
+//! - [`sweep`]: design sweeps over robot variants (`sweep`, `sweep_variants`).
 //!
 //! Errors: every library error becomes a Python exception carrying the library's own message
 //! (the text the CLI prints after `error:`): `ValueError` for bad input, `OSError` (or
@@ -28,6 +29,7 @@ pub mod pso;
 pub mod robot;
 pub mod sizing;
 pub mod storage;
+pub mod sweep;
 pub mod walk;
 
 /// Converts a library error into a Python exception with the same message: `OSError`
@@ -193,6 +195,7 @@ fn _biped(m: &Bound<'_, PyModule>) -> PyResult<()> {
     storage::register(m)?;
     sizing::register(m)?;
     walk::register(m)?;
+    sweep::register(m)?;
     pso::register(m)?;
     Ok(())
 }

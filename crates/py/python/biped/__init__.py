@@ -1,7 +1,7 @@
 """biped: design tools for a bipedal humanoid, from Python.
 
 The same Rust code as ``cargo xtask`` (the crates biped-model, -kin, -dyn, -contact, -gait,
--sizing, -sim, -pso), compiled with PyO3. Every function is named after the Rust function
+-sizing, -sim, -pso, -scenario), compiled with PyO3. Every function is named after the Rust function
 it calls; arrays are numpy float64; SI units (m, kg, s, rad, N, N·m).
 
     >>> import biped, numpy as np
@@ -30,6 +30,8 @@ from ._biped import (  # noqa: F401
     pso_names,
     read_storage,
     sizing,
+    sweep,
+    sweep_variants,
     test_function,
     walk,
     walk_modes,

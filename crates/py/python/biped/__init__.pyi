@@ -152,6 +152,12 @@ def sizing(
 ) -> dict:
     """Motor sizing by inverse dynamics of the embedded gait: joints, choices, robot_motor, brackets, generalised (n, 9)."""
 
+def sweep(spec: StrPath, *, shard: Optional[str] = None) -> list[dict]:
+    """Runs a design sweep spec (docs/sweeps.md): one dict per variant (index, id, status, error, params, metrics), equal to the CLI's results.jsonl rows."""
+
+def sweep_variants(spec: StrPath) -> list[dict]:
+    """The variants of a sweep spec: index and parameter values."""
+
 def walk(
     *,
     mode: str = "report",
