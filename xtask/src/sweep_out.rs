@@ -237,18 +237,20 @@ fn pareto_figure(
     dir: &Path,
 ) -> Result<()> {
     let pt = |i: usize| Some((value_f64(&rows[i], x)?, value_f64(&rows[i], y)?));
-    let mut series: Vec<Series> = classes(rows, colour)
-        .into_iter()
-        .enumerate()
-        .map(|(k, (label, idx))| {
-            Series::points(label, idx.into_iter().filter_map(pt).collect(), k, 3)
-        })
-        .collect();
-    series.push(Series::line(
+    // The front first (underneath), then the variants as points on top.
+    let mut series = vec![Series::dashed(
         "Pareto front",
         front.iter().filter_map(|&i| pt(i)).collect(),
-        7,
-    ));
+        8,
+    )];
+    series.extend(
+        classes(rows, colour)
+            .into_iter()
+            .enumerate()
+            .map(|(k, (label, idx))| {
+                Series::points(label, idx.into_iter().filter_map(pt).collect(), k, 4)
+            }),
+    );
     Figure::grid(
         vec![Panel {
             title: format!("Sweep {name}: {y} against {x}"),

@@ -24,7 +24,10 @@ fn sweep_variants<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, Py
             .zip(&v.values)
             .map(|(p, x)| (p.column.clone(), x.clone()))
             .collect();
-        out.append(json_to_py(py, &serde_json::json!({"index": v.index, "params": params}))?)?;
+        out.append(json_to_py(
+            py,
+            &serde_json::json!({"index": v.index, "params": params}),
+        )?)?;
     }
     Ok(out)
 }
@@ -34,7 +37,11 @@ fn sweep_variants<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, Py
 /// `error`, `params`, `metrics` (columns of docs/sweeps.md).
 #[pyfunction]
 #[pyo3(signature = (spec, *, shard = None))]
-fn sweep<'py>(py: Python<'py>, spec: PathBuf, shard: Option<String>) -> PyResult<Bound<'py, PyList>> {
+fn sweep<'py>(
+    py: Python<'py>,
+    spec: PathBuf,
+    shard: Option<String>,
+) -> PyResult<Bound<'py, PyList>> {
     let sw = Sweep::load(&spec).py()?;
     let shard = match shard {
         Some(s) => Shard::parse(&s).py()?,
