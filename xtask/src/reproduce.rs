@@ -38,7 +38,7 @@ pub fn run(args: &Args) -> Result<()> {
         ("PSO", crate::pso_bench::reproduce),
         ("walking", crate::walk::reproduce),
         ("free walking", crate::walk_balanced::reproduce),
-        ("sweep", crate::sweep::reproduce),
+        ("sweep", crate::sweep_out::reproduce),
     ];
     let pb = cli::progress(scenarios.len() as u64, "reproduce");
     for (name, scenario) in scenarios {
