@@ -5,7 +5,8 @@
 # The image holds the repository at /biped with target/release/xtask built (any image with
 # the Rust toolchain: `cargo build --release -p xtask`); the volume `biped-sweep` (a
 # ReadWriteMany claim) is shared by the shards and the merge. A pod that is evicted is
-# retried (backoffLimitPerIndex) and resumes its shard.
+# retried (backoffLimitPerIndex: Kubernetes ≥ 1.29; delete that line on older clusters) and
+# resumes its shard.
 apiVersion: batch/v1
 kind: Job
 metadata:
