@@ -51,6 +51,18 @@ fn target_of(
                     ));
                 }
             }
+            if let Some(seg) = ["thigh", "shank"]
+                .into_iter()
+                .find(|s| p == format!("/segments/{s}/length_m"))
+            {
+                return Err(ScenarioError::spec(
+                    origin,
+                    field,
+                    format!(
+                        "vary `{seg}_length_m` instead: it keeps the leg chain, COM and inertia consistent with the length"
+                    ),
+                ));
+            }
             if p == "/total_mass_kg" {
                 return Err(ScenarioError::spec(
                     origin,
