@@ -39,7 +39,7 @@ pub struct TunedFile {
 
 /// Reads a tuned-parameter file.
 pub fn read_tuned(path: &Path) -> Result<TunedFile> {
-    let text = std::fs::read_to_string(path)
+    let text = biped_model::read_text(path)
         .map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
     let f: TunedFile = serde_json::from_str(&text).map_err(|e| {
         bad(format!(
@@ -99,7 +99,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
     }
     let robot = match &args.robot {
         Some(p) => {
-            let text = std::fs::read_to_string(p)
+            let text = biped_model::read_text(p)
                 .map_err(|e| bad(format!("--robot {}: cannot read: {e}", p.display())))?;
             biped_model::Robot::from_json_str(&text, &p.display().to_string()).map_err(bad)?
         }
@@ -481,7 +481,8 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
          own heel strikes, by computed torque with the measured foot forces (feedforward from \
          inverse dynamics, eq. 3.26), within the 100 N·m limits by its own allocation (no \
          actuator clip), holds the trunk through the stance hip and places the swing foot by \
-         SIMBICON's law; its 18 parameters were tuned by the project's swarm from snapshots \
+         SIMBICON's law; the human targets carry a small periodic reshaping (12 Fourier \
+         coefficients); its 30 parameters were tuned by the project's swarm from snapshots \
          (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
          k = 2.89e6 N/m^1.5). See docs/walking.md.",
     );
@@ -705,8 +706,7 @@ pub fn robustness(args: &Args) -> Result<Value> {
     ];
     let robot0 = match &args.robot {
         Some(p) => biped_model::Robot::from_json_str(
-            &std::fs::read_to_string(p)
-                .map_err(|e| bad(format!("--robot {}: {e}", p.display())))?,
+            &biped_model::read_text(p).map_err(|e| bad(format!("--robot {}: {e}", p.display())))?,
             &p.display().to_string(),
         )
         .map_err(bad)?,

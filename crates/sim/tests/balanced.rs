@@ -116,6 +116,11 @@ fn the_committed_parameters_walk_sixty_seconds_and_recover_from_a_push() {
     // reference's 0.786 m/s (report §1.3) from the strike positions.
     assert!(r.metrics.strikes.len() >= 98, "{}", r.metrics.strikes.len());
     assert!(r.metrics.speed_mps(2.0).expect("speed") > 0.3);
+    // Issue 10's speed target: the reference's own speed (gait::Reference, 0.788 m/s for
+    // subject01) within ±5 %, after the first 2 s.
+    let v_ref = w.plant.target.reference().speed_mps();
+    let v = r.metrics.speed_mps(2.0).expect("speed");
+    assert!((v - v_ref).abs() <= 0.05 * v_ref, "speed {v} vs {v_ref}");
     // The push protocol brackets a survivable push both ways (bisection from one snapshot):
     // a zero push survives by the 60 s walk above, so each bound is ≥ 0 and finite.
     let p = biped_sim::balance::push_test(&w, &w.params, &start, &Default::default())
@@ -177,7 +182,13 @@ fn bad_parameters_are_refused_with_their_name() {
     let e = BalanceParams::from_slice(&x).expect_err("NaN");
     assert!(e.to_string().contains("kp_right_knee"), "{e}");
     let e = BalanceParams::from_slice(&x[..5]).expect_err("short");
-    assert!(e.to_string().contains("expected 18"), "{e}");
+    // 12 joint gains, 6 balance parameters, 12 reshaping coefficients (params.rs).
+    assert!(e.to_string().contains("expected 30"), "{e}");
+    // A file without the reshaping (an older tuned set) reads as the pure human reference.
+    let mut v: serde_json::Value = serde_json::to_value(committed()).expect("json");
+    v.as_object_mut().expect("object").remove("shape");
+    let old: BalanceParams = serde_json::from_value(v).expect("without shape");
+    assert_eq!(old.shape, [0.0; 12]);
     let mut s = BalanceSettings::default();
     s.torque_limit_nm[2] = 0.0;
     let robot = biped_model::Robot::default_robot().expect("robot");

@@ -9,7 +9,8 @@
 //!   `min_step_fraction`·T after the previous one. At a strike of the right (left) foot the
 //!   clock should read 0 (φ_L·T): the difference, wrapped to ±T/2, is spread over the next
 //!   steps with time constant `phase_blend_s` (re-phasing without a jump).
-//! - **Targets**: joints q_ref(c) (human, scaled; report §4.2), trunk pitch p_ref(c) + lean.
+//! - **Targets**: joints q_ref(c) (human, scaled; report §4.2) plus the tuned periodic
+//!   reshaping Δq(ψ) of [`crate::balance::shape`], trunk pitch p_ref(c) + lean.
 //!   The swing thigh's target is in the world frame, θ_d = p_ref + q_ref,hip + c_d (d − d_ref)
 //!   plus c_v (v − v_ref) after the reference's toe-off: SIMBICON's placement law on the
 //!   deviations of the COM position from the stance ankle, d, and COM velocity, v.
@@ -25,6 +26,7 @@ use biped_dyn::{Body, NQ, State, add_point_force, center_of_mass, linear_momentu
 
 use crate::balance::alloc::{AllocInput, AllocOutput, allocate_torques};
 use crate::balance::params::{BalanceParams, BalanceSettings};
+use crate::balance::shape::shaped_targets;
 use crate::fall::joint_rate_runaway;
 use crate::pd::NJOINT;
 use crate::plant::{Divergence, Plant, Workspace};
@@ -238,13 +240,13 @@ impl Walker {
         // q̇_ref − o/τ, q̈_ref + o/τ².
         let tau_b = set.phase_blend_s;
         let o = s.offset;
-        let (mut qr, mut qdr, mut qddr) = plant.target.joints(c);
+        let (mut qr, mut qdr, mut qddr) = shaped_targets(&self.plant.target, &p.shape, c);
+        let [pr0, pdr0, pddr0] = self.pitch_ref(c);
         for j in 0..NJOINT {
             qr[j] += o[j];
             qdr[j] -= o[j] / tau_b;
             qddr[j] += o[j] / (tau_b * tau_b);
         }
-        let [pr0, pdr0, pddr0] = self.pitch_ref(c);
         let on = o[NJOINT];
         let (pr, pdr, pddr) = (pr0 + on, pdr0 - on / tau_b, pddr0 + on / (tau_b * tau_b));
         let stance = s.stance;
@@ -373,8 +375,8 @@ impl Walker {
                 err -= period;
             }
             let new_clock = clock + err;
-            let (q_old, _, _) = plant.target.joints(clock);
-            let (q_new, _, _) = plant.target.joints(new_clock);
+            let (q_old, _, _) = shaped_targets(&plant.target, &p.shape, clock);
+            let (q_new, _, _) = shaped_targets(&plant.target, &p.shape, new_clock);
             for j in 0..NJOINT {
                 s.offset[j] += q_old[j] - q_new[j];
             }

@@ -4,8 +4,10 @@
 //! torques act on it. The controller ([`control`]) tracks the scaled human reference,
 //! phase-locked to the robot's heel strikes, by computed torque with the measured foot
 //! forces ([`alloc`], within the motor limits), holds the trunk in the world frame through
-//! the stance hip and places the swing foot by SIMBICON's feedback law. Its seventeen
-//! parameters ([`params`]) are tuned by the project's swarm from snapshots ([`tune`]).
+//! the stance hip and places the swing foot by SIMBICON's feedback law; the human targets
+//! are reshaped by a tuned periodic offset ([`shape`]) to a stride this robot can follow.
+//! Its thirty parameters ([`params`]) are tuned by the project's swarm from snapshots
+//! ([`tune`]).
 
 // Index loops over joints and coordinates read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
@@ -17,6 +19,7 @@ pub mod push;
 pub mod record;
 pub mod run;
 pub mod setup;
+pub mod shape;
 pub mod summary;
 pub mod tune;
 pub mod walk;

@@ -1,5 +1,6 @@
 //! The balanced walk's parameters: the vector the swarm tunes ([`BalanceParams`]: twelve
-//! joint gains and five balance parameters) and the fixed settings ([`BalanceSettings`]).
+//! joint gains, six balance parameters and twelve coefficients reshaping the human
+//! reference, module [`crate::balance::shape`]) and the fixed settings ([`BalanceSettings`]).
 //!
 //! Joint gains are *acceleration* gains of the computed-torque law (module
 //! [`crate::balance::control`]): q̈_d = q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇), kp in
@@ -11,11 +12,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::balance::shape::NSHAPE;
 use crate::error::SimError;
 use crate::pd::{JOINT_NAMES, NJOINT};
 
 /// Number of tuned parameters.
-pub const NPARAM: usize = 2 * NJOINT + 6;
+pub const NPARAM: usize = 2 * NJOINT + 6 + NSHAPE;
 
 /// Names of the tuned parameters, in vector order.
 pub const PARAM_NAMES: [&str; NPARAM] = [
@@ -37,6 +39,18 @@ pub const PARAM_NAMES: [&str; NPARAM] = [
     "c_v",
     "lean_rad",
     "foot_gain",
+    "shape_hip_a1",
+    "shape_hip_b1",
+    "shape_hip_a2",
+    "shape_hip_b2",
+    "shape_knee_a1",
+    "shape_knee_b1",
+    "shape_knee_a2",
+    "shape_knee_b2",
+    "shape_ankle_a1",
+    "shape_ankle_b1",
+    "shape_ankle_a2",
+    "shape_ankle_b2",
 ];
 
 /// Search box of each parameter (the swarm's bounds), in vector order.
@@ -59,6 +73,18 @@ pub const PARAM_BOUNDS: [(f64, f64); NPARAM] = [
     (-1.0, 1.0),
     (-0.08, 0.08),
     (0.0, 1.5),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
+    (-0.2, 0.2),
 ];
 
 /// The tuned vector.
@@ -82,6 +108,11 @@ pub struct BalanceParams {
     /// Stance-foot orientation feedback: the stance ankle's target moves by this much per
     /// radian of the foot's world-angle error (keeps the foot on its reference rollover).
     pub foot_gain: f64,
+    /// Reshaping of the human reference: Fourier coefficients of a periodic offset per
+    /// joint kind, rad (module [`crate::balance::shape`]; absent in a file: zero, the pure
+    /// human reference).
+    #[serde(default)]
+    pub shape: [f64; NSHAPE],
 }
 
 impl Default for BalanceParams {
@@ -97,6 +128,7 @@ impl Default for BalanceParams {
             c_v: 0.2,
             lean_rad: 0.0,
             foot_gain: 0.5,
+            shape: [0.0; NSHAPE],
         }
     }
 }
@@ -113,6 +145,7 @@ impl BalanceParams {
         v[15] = self.c_v;
         v[16] = self.lean_rad;
         v[17] = self.foot_gain;
+        v[18..18 + NSHAPE].copy_from_slice(&self.shape);
         v
     }
 
@@ -129,6 +162,8 @@ impl BalanceParams {
         let mut kd = [0.0; NJOINT];
         kp.copy_from_slice(&x[..NJOINT]);
         kd.copy_from_slice(&x[NJOINT..2 * NJOINT]);
+        let mut shape = [0.0; NSHAPE];
+        shape.copy_from_slice(&x[18..18 + NSHAPE]);
         let p = BalanceParams {
             kp,
             kd,
@@ -138,6 +173,7 @@ impl BalanceParams {
             c_v: x[15],
             lean_rad: x[16],
             foot_gain: x[17],
+            shape,
         };
         p.validate()?;
         Ok(p)

@@ -10,7 +10,12 @@
 //!   + w_effort · mean_t Σ_j (τ_j / τ_max,j)² / 6
 //!   + w_limit · share of steps with a joint held at its limit
 //!   + w_stride · |T̄_stride − T_ref| / T_ref    (robot strides after the first second)
-//!   + w_pitch · RMS(pitch − pitch_ref)          (rad).
+//!   + w_pitch · RMS(pitch − pitch_ref)          (rad)
+//!   + w_joint · max_j RMS(e_j)                  (rad; the per-joint target)
+//!   + w_length · |L̄_stride − L_ref| / L_ref     (L_ref = v_ref T_ref).
+//!
+//! The errors e are against the *pure* human reference (module [`crate::balance::run`]),
+//! whatever reshaping of the targets the particle carries.
 //!
 //! The snapshots: the start state, and the state the warm start reaches after one window
 //! (so a particle is judged on starting and on walking on); optionally the second snapshot
@@ -39,6 +44,8 @@ pub struct TuneConfig {
     pub window_s: f64,
     /// Weights (fall, speed, effort, limit, stride time, trunk pitch).
     pub weights: [f64; 6],
+    /// Weights of the worst joint's RMS error and of the stride-length error.
+    pub extra_weights: [f64; 2],
     /// Parameters of the first particle (warm start).
     pub start: BalanceParams,
     /// Start phase of the walk.
@@ -48,22 +55,31 @@ pub struct TuneConfig {
     pub pushes_n: Vec<f64>,
     /// The swarm's preset (default: Clerc–Kennedy constriction; see docs/pso.md).
     pub variant: biped_pso::Variant,
+    /// Which parameters the swarm moves (in [`crate::balance::PARAM_NAMES`] order; the
+    /// others stay at `start`). Empty: all.
+    pub free: Vec<bool>,
 }
 
 impl TuneConfig {
     /// The default budget: 32 particles × 30 iterations, 6 s windows from two snapshots and
-    /// the second one pushed ±200 N for 0.1 s (four scenarios per particle).
+    /// the second one pushed ±200 N for 0.1 s (four scenarios per particle), every parameter
+    /// free, with the cost weights of the committed set's last stage (so `walk --tune`
+    /// continues the recipe that produced `fixtures/walk/balanced.json`).
     pub fn standard(seed: u64) -> Self {
         TuneConfig {
             particles: 32,
             iterations: 30,
             seed,
             window_s: 6.0,
-            weights: [10.0, 1.0, 0.2, 1.0, 1.0, 2.0],
+            // Stage 8 of the committed set (fixtures/walk/balanced.json): speed and stride time
+            // weighted 1.5 and 2, the worst joint's RMS 6, the stride length 1.
+            weights: [10.0, 1.5, 0.2, 1.0, 2.0, 2.0],
+            extra_weights: [6.0, 1.0],
             start: BalanceParams::default(),
             phase0: 0.2,
             pushes_n: vec![200.0, -200.0],
             variant: biped_pso::Variant::Constriction,
+            free: Vec::new(),
         }
     }
 }
@@ -103,6 +119,31 @@ pub fn rollout_cost_pushed(
     weights: &[f64; 6],
     push_n: Option<f64>,
 ) -> f64 {
+    rollout_cost_full(
+        walker,
+        params,
+        ws,
+        start,
+        window_s,
+        weights,
+        &[0.0, 0.0],
+        push_n,
+    )
+}
+
+/// [`rollout_cost_pushed`] with the worst-joint and stride-length terms weighted by
+/// `extra` (see the module header).
+#[allow(clippy::too_many_arguments)]
+pub fn rollout_cost_full(
+    walker: &Walker,
+    params: &BalanceParams,
+    ws: &mut Workspace,
+    start: &WalkerState,
+    window_s: f64,
+    weights: &[f64; 6],
+    extra: &[f64; 2],
+    push_n: Option<f64>,
+) -> f64 {
     let mut opts = RunOptions::plain(window_s);
     opts.settle_s = 0.0;
     opts.push = push_n.map(|f| crate::balance::run::Push {
@@ -135,9 +176,15 @@ pub fn rollout_cost_pushed(
     let at_limit = m.at_limit_fraction().iter().sum::<f64>() / 6.0;
     let loss = if m.n > 0 { m.mean_loss() } else { 10.0 };
     let t_ref = walker.stride_time_s();
-    let stride_err = match m.stride(start.dyn_state.t + 1.0) {
-        Some((t, _)) => ((t - t_ref) / t_ref).abs(),
-        None => 1.0,
+    let l_ref = v_ref * t_ref;
+    let (stride_err, length_err) = match m.stride(start.dyn_state.t + 1.0) {
+        Some((t, l)) => (((t - t_ref) / t_ref).abs(), ((l - l_ref) / l_ref).abs()),
+        None => (1.0, 1.0),
+    };
+    let worst_joint = if m.n > 0 {
+        m.rms_error_rad().iter().fold(0.0f64, |a, b| a.max(*b))
+    } else {
+        1.0
     };
     let j = loss
         + weights[0] * fall
@@ -145,7 +192,9 @@ pub fn rollout_cost_pushed(
         + weights[2] * effort
         + weights[3] * at_limit
         + weights[4] * stride_err
-        + weights[5] * m.rms_pitch_error_rad();
+        + weights[5] * m.rms_pitch_error_rad()
+        + extra[0] * worst_joint
+        + extra[1] * length_err;
     if j.is_finite() { j } else { f64::INFINITY }
 }
 
@@ -167,8 +216,26 @@ pub fn tune_on<F: FnMut(usize, f64)>(
     cfg: &TuneConfig,
     mut progress: F,
 ) -> Result<TuneOutcome, SimError> {
-    let lo: Vec<f64> = PARAM_BOUNDS.iter().map(|b| b.0).collect();
-    let hi: Vec<f64> = PARAM_BOUNDS.iter().map(|b| b.1).collect();
+    let start_full = cfg.start.to_array();
+    if !cfg.free.is_empty() && cfg.free.len() != NPARAM {
+        return Err(SimError::WrongLength {
+            what: "tuning mask",
+            got: cfg.free.len(),
+            expected: NPARAM,
+        });
+    }
+    let idx: Vec<usize> = (0..NPARAM)
+        .filter(|&i| cfg.free.is_empty() || cfg.free[i])
+        .collect();
+    let full = |x: &[f64]| {
+        let mut v = start_full;
+        for (k, &i) in idx.iter().enumerate() {
+            v[i] = x[k];
+        }
+        v
+    };
+    let lo: Vec<f64> = idx.iter().map(|&i| PARAM_BOUNDS[i].0).collect();
+    let hi: Vec<f64> = idx.iter().map(|&i| PARAM_BOUNDS[i].1).collect();
     let bounds = biped_pso::Bounds::new(lo, hi)?;
     let swarm_cfg = cfg
         .variant
@@ -176,7 +243,10 @@ pub fn tune_on<F: FnMut(usize, f64)>(
         .with_seed(cfg.seed)
         .with_particles(cfg.particles)
         .with_max_iters(cfg.iterations);
-    let start_x = cfg.start.to_array().to_vec();
+    let start_x: Vec<f64> = idx
+        .iter()
+        .map(|&i| start_full[i].clamp(PARAM_BOUNDS[i].0, PARAM_BOUNDS[i].1))
+        .collect();
     let mut swarm = biped_pso::Swarm::with_warm_start(bounds, swarm_cfg, &[start_x])?;
     // Snapshots: the start, and the state reached by the warm start after `window_s` (when
     // it gets there upright), so that a particle is judged on starting *and* on walking on.
@@ -210,19 +280,20 @@ pub fn tune_on<F: FnMut(usize, f64)>(
     let mut best_history = Vec::with_capacity(cfg.iterations);
     let mut evaluations = 0;
     for it in 0..cfg.iterations {
-        let rows: Vec<Vec<f64>> = swarm.ask().to_vecs();
+        let rows: Vec<[f64; NPARAM]> = swarm.ask().to_vecs().iter().map(|x| full(x)).collect();
         let parts: Vec<f64> = jobs
             .par_iter()
             .map_init(
                 || Workspace::new(&walker.plant),
                 |ws, &(i, k)| match BalanceParams::from_slice(&rows[i]) {
-                    Ok(p) => rollout_cost_pushed(
+                    Ok(p) => rollout_cost_full(
                         walkers[scen[k].0],
                         &p,
                         ws,
                         &scen[k].1,
                         cfg.window_s,
                         &cfg.weights,
+                        &cfg.extra_weights,
                         scen[k].2,
                     ),
                     Err(_) => f64::INFINITY,
@@ -238,7 +309,7 @@ pub fn tune_on<F: FnMut(usize, f64)>(
         best_history.push(swarm.best_cost());
         progress(it, swarm.best_cost());
     }
-    let params = BalanceParams::from_slice(swarm.best_position())?;
+    let params = BalanceParams::from_slice(&full(swarm.best_position()))?;
     Ok(TuneOutcome {
         params,
         cost: swarm.best_cost(),
