@@ -178,7 +178,7 @@ pub fn run(args: &Args) -> Result<()> {
     cli::write_json(&out.join("run.json"), &timing)?;
     if done.len() < in_shard {
         println!(
-            "sweep {}: {} of {in_shard} variants of shard {}/{} done ({n_new} in {wall:.1} s); continue with --resume",
+            "sweep {}: {} of {in_shard} variants of shard {}/{} done ({n_new} in {wall:.2} s); continue with --resume",
             sw.spec.name,
             done.len(),
             shard.index,
@@ -190,7 +190,7 @@ pub fn run(args: &Args) -> Result<()> {
     let s = crate::sweep_out::finish(&sw, &done, out)?;
     println!("{s}");
     println!(
-        "  {n_new} variants run in {wall:.1} s on {} threads ({:.1} variants/s)",
+        "  {n_new} variants run in {wall:.2} s on {} threads ({:.0} variants/s)",
         rayon::current_num_threads(),
         if wall > 0.0 { n_new as f64 / wall } else { 0.0 }
     );
