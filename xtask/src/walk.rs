@@ -103,6 +103,10 @@ pub struct Args {
     /// seeds (reduced budget; the docs/pso.md table) and print the table.
     #[arg(long)]
     pub pso_study: Option<u64>,
+    /// Balanced mode, with --tune: the horizontal pushes (N, 0.1 s) the swarm judges every
+    /// particle's recovery on, from the second snapshot (default "200,-200").
+    #[arg(long, default_value = "200,-200", allow_hyphen_values = true)]
+    pub tune_pushes_n: String,
 }
 
 impl Args {
@@ -131,6 +135,7 @@ impl Args {
             robustness: false,
             motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
             pso_study: None,
+            tune_pushes_n: "200,-200".into(),
         }
     }
 }

@@ -138,12 +138,20 @@ pub fn setup(args: &Args) -> Result<Setup> {
         robot_name: robot.name.clone(),
         params_source: source,
     };
+    let tune_pushes = cli::parse_list(&args.tune_pushes_n, "--tune-pushes-n")?;
+    if tune_pushes.len() > 8 || tune_pushes.iter().any(|f| f.abs() > 5000.0) {
+        return Err(bad(format!(
+            "--tune-pushes-n {:?}: at most 8 pushes of at most 5000 N each",
+            args.tune_pushes_n
+        )));
+    }
     if args.tune_robust && !args.tune {
         return Err(bad("--tune-robust needs --tune"));
     }
     if args.tune {
         let mut cfg = TuneConfig::standard(args.seed);
         cfg.start = params;
+        cfg.pushes_n = tune_pushes;
         let mut others = Vec::new();
         if args.tune_robust {
             for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {

@@ -63,6 +63,14 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         "torque_limit_nm",
     );
     assert_bad(
+        &["walk", "--mode", "balanced", "--tune-pushes-n", "200,1e9"],
+        "--tune-pushes-n",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--tune-pushes-n", "200,x"],
+        "--tune-pushes-n",
+    );
+    assert_bad(
         &[
             "walk",
             "--mode",
