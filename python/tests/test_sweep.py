@@ -29,6 +29,7 @@ def test_sweep_shard_and_variants():
     # Grid, first parameter slowest; the levels end on min and max as written.
     assert vs[0]["params"] == {"thigh_length_m": 0.2583, "shank_length_m": 0.2414}
     assert vs[24]["params"] == {"thigh_length_m": 0.3875, "shank_length_m": 0.362}
+    # Shard 1 of 4 holds the indices i with i mod 4 = 1 (docs/sweeps.md).
     part = biped.sweep(LEGS, shard="1/4")
     assert [r["index"] for r in part] == [1, 5, 9, 13, 17, 21]
 

@@ -56,15 +56,7 @@ pub fn read_tuned(path: &Path) -> Result<TunedFile> {
 }
 
 fn ground_of(name: &str) -> Result<GroundChoice> {
-    Ok(match name {
-        "rubber" | "rubber-sole" => GroundChoice::RubberSole,
-        "scone" => GroundChoice::Scone,
-        g => {
-            return Err(bad(format!(
-                "--ground {g:?}: expected `rubber` (default of the free walk) or `scone`"
-            )));
-        }
-    })
+    biped_scenario::walk::ground_of(name).map_err(|m| bad(format!("--ground {m}")))
 }
 
 /// Everything a balanced run needs, from the flags.

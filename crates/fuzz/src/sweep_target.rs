@@ -10,31 +10,13 @@ use biped_scenario::sweep::spec::DesignSpec;
 use biped_scenario::sweep::{Sweep, variant_robot, variants};
 use serde_json::Value;
 
-use crate::targets::{Problem, Verdict};
-
-fn one_line(e: impl std::fmt::Display) -> Result<(), Problem> {
-    let m = e.to_string();
-    if m.trim().is_empty() || m.contains('\n') {
-        return Err(Problem {
-            kind: if m.trim().is_empty() {
-                "empty error"
-            } else {
-                "multi-line error"
-            },
-            detail: m,
-        });
-    }
-    Ok(())
-}
+use crate::targets::{Problem, Verdict, rejected};
 
 /// Runs one sweep spec text (module header); relative files resolve against `dir`.
 pub fn sweep_spec(text: &str, dir: &Path) -> Result<Verdict, Problem> {
     let sw = match Sweep::from_json_str(text, "spec.json", dir) {
         Ok(s) => s,
-        Err(e) => {
-            one_line(e)?;
-            return Ok(Verdict::Rejected);
-        }
+        Err(e) => return rejected(e),
     };
     let count = match &sw.spec.design {
         DesignSpec::Grid => sw
@@ -66,7 +48,7 @@ pub fn sweep_spec(text: &str, dir: &Path) -> Result<Verdict, Problem> {
             });
         }
         if let Err(e) = variant_robot(&sw, v) {
-            one_line(e)?;
+            rejected(e)?;
         }
     }
     Ok(Verdict::Accepted)

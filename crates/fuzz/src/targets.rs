@@ -92,7 +92,9 @@ pub struct Context {
     pub spec_dir: PathBuf,
 }
 
-fn rejected(e: impl std::fmt::Display) -> Result<Verdict, Problem> {
+/// A typed error whose message is one non-empty line is a rejection; anything else a
+/// problem.
+pub(crate) fn rejected(e: impl std::fmt::Display) -> Result<Verdict, Problem> {
     let m = e.to_string();
     if m.trim().is_empty() {
         return Err(Problem {

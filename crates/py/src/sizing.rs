@@ -5,33 +5,12 @@
 
 use std::path::PathBuf;
 
-use biped_sizing::{
-    Catalogue, DEFAULT_SAFETY_FACTOR, Fea, SizingOptions, embedded_record, size_robot,
-};
+use biped_sizing::{Catalogue, DEFAULT_SAFETY_FACTOR, SizingOptions, embedded_record, size_robot};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::robot::{Robot, robot_or_default};
 use crate::{IntoPy, to_numpy, value_error};
-
-/// The report's FEA numbers (fixtures/report_numbers.json, `fea.*`), embedded.
-const REPORT_NUMBERS: &str = include_str!("../../../fixtures/report_numbers.json");
-
-fn report_fea() -> PyResult<Fea> {
-    let v: Vec<serde_json::Value> =
-        serde_json::from_str(REPORT_NUMBERS).map_err(|e| value_error(e.to_string()))?;
-    let get = |id: &str| {
-        v.iter()
-            .find(|n| n["id"] == id)
-            .and_then(|n| n["value"].as_f64())
-            .ok_or_else(|| value_error(format!("report_numbers.json lacks {id}")))
-    };
-    Ok(Fea {
-        torque_nm: get("fea.torque_nm")?,
-        hip_stress_mpa: get("fea.hip_stress_mpa")?,
-        knee_stress_mpa: get("fea.knee_stress_mpa")?,
-    })
-}
 
 /// Sizes the motors of `robot` (default: the default robot) walking the embedded gait
 /// fixture resampled at `sample_hz` over `strides` strides. Returns biped-sizing's `Sizing`
@@ -62,7 +41,7 @@ fn sizing<'py>(
         safety_factor,
         ankle_share,
         catalogue,
-        fea: report_fea()?,
+        fea: biped_scenario::sizing::report_fea().py()?,
     };
     let (s, time) = py
         .detach(|| -> Result<_, biped_sizing::SizingError> {

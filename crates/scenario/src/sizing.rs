@@ -10,6 +10,8 @@
 //! at other speeds), so the inverse dynamics' base residuals grow with |s − 1|; they are in
 //! the result, not hidden.
 
+use std::sync::OnceLock;
+
 use biped_model::Robot;
 use biped_sizing::{
     Catalogue, Fea, JOINT_NAMES, RobotRecord, Sizing, SizingOptions, embedded_record, size_robot,
@@ -18,14 +20,29 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use crate::error::ScenarioError;
+use crate::json_num as num;
 
-/// The report's finite-element numbers (report §1.4, `fixtures/report_numbers.json` fea.*):
-/// 80 N·m gives 37.538 MPa at the hip bracket and 36.991 MPa at the knee bracket.
-pub const REPORT_FEA: Fea = Fea {
-    torque_nm: 80.0,
-    hip_stress_mpa: 37.538,
-    knee_stress_mpa: 36.991,
-};
+/// The report's finite-element numbers (report §1.4), read once from the embedded
+/// `fixtures/report_numbers.json` (`fea.*`, the file `reproduce` compares with): 80 N·m gives
+/// 37.538 MPa at the hip bracket and 36.991 MPa at the knee bracket.
+pub fn report_fea() -> Result<Fea, ScenarioError> {
+    static FEA: OnceLock<Option<Fea>> = OnceLock::new();
+    let parsed = FEA.get_or_init(|| {
+        let v: Vec<Value> =
+            serde_json::from_str(include_str!("../../../fixtures/report_numbers.json")).ok()?;
+        let get = |id: &str| v.iter().find(|n| n["id"] == id)?["value"].as_f64();
+        Some(Fea {
+            torque_nm: get("fea.torque_nm")?,
+            hip_stress_mpa: get("fea.hip_stress_mpa")?,
+            knee_stress_mpa: get("fea.knee_stress_mpa")?,
+        })
+    });
+    parsed.ok_or_else(|| {
+        ScenarioError::Invalid(
+            "fixtures/report_numbers.json (embedded) lacks fea.torque_nm, fea.hip_stress_mpa or fea.knee_stress_mpa".into(),
+        )
+    })
+}
 
 /// How to size.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -176,7 +193,7 @@ pub fn sizing_options(
         safety_factor: req.safety_factor,
         ankle_share: 0.5,
         catalogue,
-        fea: REPORT_FEA,
+        fea: report_fea()?,
     })
 }
 
@@ -191,10 +208,6 @@ pub fn sizing_of(
     let s = size_robot(robot, &rec, &opt)?;
     let summary = SizingSummary::new(&s);
     Ok((s, summary))
-}
-
-fn num(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }
 
 /// The JSON result of `cargo xtask sizing` (issue 6's fields).
@@ -258,18 +271,13 @@ mod tests {
     }
 
     #[test]
-    fn report_fea_is_the_reports() -> Result<(), Box<dyn std::error::Error>> {
-        // Source: fixtures/report_numbers.json (report §1.4), which `reproduce` reads.
-        let v: Vec<Value> =
-            serde_json::from_str(include_str!("../../../fixtures/report_numbers.json"))?;
-        let get = |id: &str| {
-            v.iter()
-                .find(|n| n["id"] == id)
-                .and_then(|n| n["value"].as_f64())
-        };
-        assert_eq!(get("fea.torque_nm"), Some(REPORT_FEA.torque_nm));
-        assert_eq!(get("fea.hip_stress_mpa"), Some(REPORT_FEA.hip_stress_mpa));
-        assert_eq!(get("fea.knee_stress_mpa"), Some(REPORT_FEA.knee_stress_mpa));
+    fn report_fea_is_the_reports() -> Result<(), ScenarioError> {
+        // Report §1.4: 80 N·m → 37.538 MPa (hip bracket), 36.991 MPa (knee bracket).
+        let f = report_fea()?;
+        assert_eq!(
+            (f.torque_nm, f.hip_stress_mpa, f.knee_stress_mpa),
+            (80.0, 37.538, 36.991)
+        );
         Ok(())
     }
 

@@ -93,7 +93,9 @@ impl WalkRequest {
     }
 }
 
-fn ground_of(name: &str) -> Result<GroundChoice, String> {
+/// The ground of a name: `rubber` (the free walk's default, `rubber-sole` too) or `scone`;
+/// the error says what was expected.
+pub fn ground_of(name: &str) -> Result<GroundChoice, String> {
     match name {
         "rubber" | "rubber-sole" => Ok(GroundChoice::RubberSole),
         "scone" => Ok(GroundChoice::Scone),

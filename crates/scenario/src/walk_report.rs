@@ -15,6 +15,7 @@ use biped_sim::{
 use serde_json::{Value, json};
 
 use crate::error::ScenarioError;
+use crate::json_num as num;
 
 /// The settings of one walk (the CLI's flags).
 #[derive(Debug, Clone, PartialEq)]
@@ -207,8 +208,4 @@ pub fn report_walk_json(r: &ReportWalk) -> Value {
             "threads": rayon::current_num_threads(),
         },
     })
-}
-
-fn num(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }

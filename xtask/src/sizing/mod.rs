@@ -30,7 +30,6 @@ mod report;
 mod report3;
 mod three_d;
 
-use crate::report::Report;
 pub use report::reproduce;
 pub use report3::set_reproduce_motion;
 
@@ -108,30 +107,9 @@ pub(crate) fn user(e: SizingError) -> anyhow::Error {
     cli::bad(e)
 }
 
-pub(crate) fn fea(rep: Option<&Report>) -> Result<Fea> {
-    Ok(match rep {
-        Some(r) => Fea {
-            torque_nm: r.number("fea.torque_nm")?.f64()?,
-            hip_stress_mpa: r.number("fea.hip_stress_mpa")?.f64()?,
-            knee_stress_mpa: r.number("fea.knee_stress_mpa")?.f64()?,
-        },
-        // Report §1.4 (fixtures/report_numbers.json fea.*).
-        None => {
-            let text = biped_model::read_text(cli::fixture("report_numbers.json"))?;
-            let v: Vec<Value> = serde_json::from_str(&text)?;
-            let get = |id: &str| {
-                v.iter()
-                    .find(|n| n["id"] == id)
-                    .and_then(|n| n["value"].as_f64())
-                    .ok_or_else(|| anyhow::anyhow!("report_numbers.json lacks {id}"))
-            };
-            Fea {
-                torque_nm: get("fea.torque_nm")?,
-                hip_stress_mpa: get("fea.hip_stress_mpa")?,
-                knee_stress_mpa: get("fea.knee_stress_mpa")?,
-            }
-        }
-    })
+/// The report's FEA numbers (report §1.4; `biped_scenario::sizing::report_fea`).
+pub(crate) fn fea() -> Result<Fea> {
+    Ok(biped_scenario::sizing::report_fea()?)
 }
 
 /// Strides of each foot from the vertical force (20 N threshold).
@@ -194,13 +172,13 @@ pub(crate) fn catalogue(args: &Args) -> Result<Catalogue> {
 }
 
 /// Runs one sizing (no printing).
-pub fn compute(args: &Args, rep: Option<&Report>) -> Result<Outcome> {
+pub fn compute(args: &Args) -> Result<Outcome> {
     let catalogue = catalogue(args)?;
     let opt = SizingOptions {
         safety_factor: args.safety_factor,
         ankle_share: 0.5,
         catalogue,
-        fea: fea(rep)?,
+        fea: fea()?,
     };
     if let Some(osim) = &args.osim {
         let (Some(ik), Some(grf)) = (&args.ik, &args.grf) else {
@@ -293,7 +271,7 @@ pub fn run(args: &Args) -> Result<()> {
         let t = three_d::compute3(args, &catalogue(args)?)?;
         return write_outputs(args, &t.table, &t.json, || print::print_3d(&t.json));
     }
-    let o = compute(args, None)?;
+    let o = compute(args)?;
     let mut v = to_json(&o.sizing, args.safety_factor);
     if let (Some(Value::Object(extra)), Some(obj)) = (&o.extra, v.as_object_mut()) {
         obj.extend(extra.clone());

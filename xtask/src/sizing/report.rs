@@ -73,7 +73,7 @@ fn fig_1_4(s: &Sizing, dir: &Path, stem: &str) -> Result<()> {
 /// Adds "Motor sizing (report §1.3–1.4)" to the report.
 pub fn reproduce(rep: &mut Report) -> Result<()> {
     let args = Args::defaults();
-    let o = compute(&args, Some(rep))?;
+    let o = compute(&args)?;
     let s = &o.sizing;
     fig_1_4(s, &rep.out, "fig_1_4_sizing")?;
     let peak = |k: usize| s.joints[k].peak_nm.max(s.joints[k + 3].peak_nm);

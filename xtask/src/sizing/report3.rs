@@ -206,7 +206,7 @@ pub fn reproduce3(rep: &mut Report, planar: &Sizing) -> Result<()> {
         safety_factor: args.safety_factor,
         ankle_share: 0.5,
         catalogue: catalogue(&args)?,
-        fea: super::fea(Some(rep))?,
+        fea: super::fea()?,
     };
     let (walk, walk_s) = own_walk(rep, &opt)?;
     let given = match MOTION.get() {

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
+use crate::json_num as num;
 use crate::sizing::{SizingRequest, sizing_of};
 use crate::sweep::spec::{AnalysesSpec, Sweep};
 use crate::sweep::variant::{Variant, variant_id, variant_robot};
@@ -33,6 +34,37 @@ pub struct Row {
     pub metrics: Map<String, Value>,
 }
 
+/// Per-joint sizing series: (column stem, unit) — `sizing.<stem>_<joint>_<unit>`.
+const SIZING_SERIES: [(&str, &str); 4] = [
+    ("peak", "nm"),
+    ("rms", "nm"),
+    ("peak_speed", "rad_s"),
+    ("peak_power", "w"),
+];
+
+/// Scalar sizing columns after the series (`sizing.<name>`).
+const SIZING_SCALARS: [&str; 9] = [
+    "residual_x_n",
+    "residual_y_n",
+    "residual_moment_nm",
+    "motor",
+    "motor_covered",
+    "envelope_margin",
+    "continuous_ok",
+    "hip_bracket_sf",
+    "knee_bracket_sf",
+];
+
+/// Fields of the walk's JSON summary copied as they are (`walk.<name>`).
+const WALK_DETAIL: [&str; 6] = [
+    "mean_speed_mps",
+    "stride_time_s",
+    "stride_length_m",
+    "step_count",
+    "max_penetration_mm",
+    "cost_of_transport",
+];
+
 /// The metric columns the analyses produce, in table order.
 pub fn metric_columns(a: &AnalysesSpec) -> Vec<String> {
     let mut c: Vec<String> = [
@@ -52,45 +84,23 @@ pub fn metric_columns(a: &AnalysesSpec) -> Vec<String> {
     }
     if a.sizing.is_some() {
         c.push("sizing.peak_max_nm".into());
-        for q in ["peak", "rms", "peak_speed", "peak_power"] {
-            let unit = match q {
-                "peak_speed" => "rad_s",
-                "peak_power" => "w",
-                _ => "nm",
-            };
+        for (q, unit) in SIZING_SERIES {
             for j in JOINTS {
                 c.push(format!("sizing.{q}_{j}_{unit}"));
             }
         }
-        for x in [
-            "residual_x_n",
-            "residual_y_n",
-            "residual_moment_nm",
-            "motor",
-            "motor_covered",
-            "envelope_margin",
-            "continuous_ok",
-            "hip_bracket_sf",
-            "knee_bracket_sf",
-        ] {
+        for x in SIZING_SCALARS {
             c.push(format!("sizing.{x}"));
         }
     }
     if let Some(w) = &a.walk {
-        for x in [
-            "completed",
-            "stop_time_s",
-            "mean_speed_mps",
-            "stride_time_s",
-            "stride_length_m",
-            "step_count",
-            "max_penetration_mm",
-            "cost_of_transport",
-            "pitch_min_deg",
-            "pitch_max_deg",
-        ] {
+        c.push("walk.completed".into());
+        c.push("walk.stop_time_s".into());
+        for x in WALK_DETAIL {
             c.push(format!("walk.{x}"));
         }
+        c.push("walk.pitch_min_deg".into());
+        c.push("walk.pitch_max_deg".into());
         for j in JOINTS {
             c.push(format!("walk.rms_{j}_deg"));
         }
@@ -103,10 +113,6 @@ pub fn metric_columns(a: &AnalysesSpec) -> Vec<String> {
         }
     }
     c
-}
-
-fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
 }
 
 /// Runs the analyses of `sw` on variant `v`.
@@ -158,12 +164,8 @@ fn run(sw: &Sweep, v: &Variant, m: &mut Map<String, Value>) -> Result<(), (&'sta
             "sizing.peak_max_nm".into(),
             num(s.peak_nm.iter().copied().fold(0.0, f64::max)),
         );
-        for (q, unit, vals) in [
-            ("peak", "nm", s.peak_nm),
-            ("rms", "nm", s.rms_nm),
-            ("peak_speed", "rad_s", s.peak_speed_rad_s),
-            ("peak_power", "w", s.peak_power_w),
-        ] {
+        let series = [s.peak_nm, s.rms_nm, s.peak_speed_rad_s, s.peak_power_w];
+        for ((q, unit), vals) in SIZING_SERIES.iter().zip(series) {
             for (j, x) in JOINTS.iter().zip(vals) {
                 m.insert(format!("sizing.{q}_{j}_{unit}"), num(x));
             }
@@ -187,14 +189,7 @@ fn run(sw: &Sweep, v: &Variant, m: &mut Map<String, Value>) -> Result<(), (&'sta
             "walk.stop_time_s".into(),
             w.stop_time_s.map_or(Value::Null, num),
         );
-        for k in [
-            "mean_speed_mps",
-            "stride_time_s",
-            "stride_length_m",
-            "step_count",
-            "max_penetration_mm",
-            "cost_of_transport",
-        ] {
+        for k in WALK_DETAIL {
             m.insert(format!("walk.{k}"), g(k));
         }
         let pr = g("trunk_pitch_range_deg");
@@ -229,4 +224,35 @@ fn run(sw: &Sweep, v: &Variant, m: &mut Map<String, Value>) -> Result<(), (&'sta
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::sweep::variants;
+
+    #[test]
+    fn a_row_fills_exactly_the_announced_columns() -> Result<(), crate::ScenarioError> {
+        // The columns are announced before anything runs (spec checks, CSV header); a row of
+        // a successful variant with every analysis must carry exactly those.
+        let sw = Sweep::from_json_str(
+            r#"{"name": "cols", "design": {"method": "grid"},
+                "parameters": [{"name": "thigh_length_m", "values": [0.3229]}],
+                "analyses": {"workspace": {"samples": 500}, "sizing": {},
+                             "walk": {"seconds": 1, "push_test": true}}}"#,
+            "cols.json",
+            Path::new("."),
+        )?;
+        let row = evaluate(&sw, &variants(&sw)[0]);
+        assert_eq!(row.status, "ok", "{:?}", row.error);
+        let mut got: Vec<&String> = row.metrics.keys().collect();
+        let cols = metric_columns(&sw.spec.analyses);
+        let mut want: Vec<&String> = cols.iter().collect();
+        got.sort();
+        want.sort();
+        assert_eq!(got, want);
+        Ok(())
+    }
 }

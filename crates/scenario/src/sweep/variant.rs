@@ -13,6 +13,7 @@ use biped_model::Robot;
 use serde_json::Value;
 
 use crate::error::ScenarioError;
+use crate::json_num as number;
 use crate::sizing::SizingRequest;
 use crate::sweep::design::{grid, latin_hypercube, sobol};
 use crate::sweep::spec::{DesignSpec, Domain, Sweep, Target};
@@ -63,10 +64,6 @@ impl Shard {
     pub fn holds(&self, i: usize) -> bool {
         i % self.count == self.index
     }
-}
-
-fn number(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
 }
 
 fn level(d: &Domain, k: usize) -> Value {

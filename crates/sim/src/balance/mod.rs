@@ -32,5 +32,5 @@ pub use record::BalanceRecorder;
 pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
 pub use setup::{GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness};
 pub use summary::{BALANCED_JSON, committed_params, summary_json};
-pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_pushed, tune, tune_on};
+pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_full, tune, tune_on};
 pub use walk::{SensorNoise, run_balanced, run_balanced_with};

@@ -92,6 +92,8 @@ mod tests {
         let (q0, qd0, qdd0) = shape_offsets(&coef, c0 / t_s, 0.5, t_s);
         let (qp, qdp, _) = shape_offsets(&coef, (c0 + h) / t_s, 0.5, t_s);
         let (qm, qdm, _) = shape_offsets(&coef, (c0 - h) / t_s, 0.5, t_s);
+        // Central differences err by h²/6 · |d³q/dt³| ≤ h²/6 · Σ|c| (2πN/T)³ ≈ 2e-8 here (and
+        // by ε/h ≈ 1e-11 of round-off), far inside the bounds; |Δq| ≤ Σ|c| ≤ 0.42 rad per joint.
         for j in 0..NJOINT {
             assert!(((qp[j] - qm[j]) / (2.0 * h) - qd0[j]).abs() < 1e-6);
             assert!(((qdp[j] - qdm[j]) / (2.0 * h) - qdd0[j]).abs() < 1e-5);

@@ -97,7 +97,8 @@ pub struct TuneOutcome {
     pub evaluations: usize,
 }
 
-/// The cost of `params` rolled out from `start` for `window_s` (see the module header).
+/// The cost of `params` rolled out from `start` for `window_s` (see the module header),
+/// without the worst-joint and stride-length terms and without a push.
 pub fn rollout_cost(
     walker: &Walker,
     params: &BalanceParams,
@@ -105,19 +106,6 @@ pub fn rollout_cost(
     start: &WalkerState,
     window_s: f64,
     weights: &[f64; 6],
-) -> f64 {
-    rollout_cost_pushed(walker, params, ws, start, window_s, weights, None)
-}
-
-/// [`rollout_cost`] with a push at the window start (force, N, for 0.1 s).
-pub fn rollout_cost_pushed(
-    walker: &Walker,
-    params: &BalanceParams,
-    ws: &mut Workspace,
-    start: &WalkerState,
-    window_s: f64,
-    weights: &[f64; 6],
-    push_n: Option<f64>,
 ) -> f64 {
     rollout_cost_full(
         walker,
@@ -127,12 +115,12 @@ pub fn rollout_cost_pushed(
         window_s,
         weights,
         &[0.0, 0.0],
-        push_n,
+        None,
     )
 }
 
-/// [`rollout_cost_pushed`] with the worst-joint and stride-length terms weighted by
-/// `extra` (see the module header).
+/// [`rollout_cost`] with the worst-joint and stride-length terms weighted by `extra` (see the
+/// module header) and an optional push at the window start (force, N, for 0.1 s).
 #[allow(clippy::too_many_arguments)]
 pub fn rollout_cost_full(
     walker: &Walker,
