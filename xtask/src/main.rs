@@ -24,7 +24,11 @@ mod sweep_out;
 mod walk;
 mod walk_balanced;
 mod walk_balanced_figures;
+mod walk_balanced_report;
 mod walk_figures;
+mod walk_plan;
+mod walk_plan_report;
+mod walk_setup;
 mod workspace;
 
 use std::process::ExitCode;

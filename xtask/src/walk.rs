@@ -107,6 +107,29 @@ pub struct Args {
     /// particle's recovery on, from the second snapshot (default "200,-200").
     #[arg(long, default_value = "200,-200", allow_hyphen_values = true)]
     pub tune_pushes_n: String,
+    /// Balanced mode: track this planned stride (a `stride_plan.json` written by
+    /// `--plan-stride --out DIR`) instead of the scaled human reference itself.
+    #[arg(long)]
+    pub plan: Option<PathBuf>,
+    /// Balanced mode: first plan the periodic stride closest to the human that this robot's
+    /// dynamics allow within its motors (Levenberg–Marquardt, about a minute), then track it.
+    #[arg(long)]
+    pub plan_stride: bool,
+    /// Balanced mode, with a plan: share (0–1) of the contact force in the computed torque
+    /// taken from the plan's sphere forces instead of the measured ones (default: the
+    /// parameters' own, 0 without a plan).
+    #[arg(long)]
+    pub planned_force_share: Option<f64>,
+    /// Balanced mode, with --tune: swarm size.
+    #[arg(long, default_value_t = 32)]
+    pub tune_particles: usize,
+    /// Balanced mode, with --tune: swarm iterations.
+    #[arg(long, default_value_t = 30)]
+    pub tune_iterations: usize,
+    /// Balanced mode, with --tune: keep the 12 reshaping coefficients as given (tune only
+    /// the gains and the balance parameters; e.g. when tracking a planned stride).
+    #[arg(long)]
+    pub tune_keep_shape: bool,
 }
 
 impl Args {
@@ -136,6 +159,12 @@ impl Args {
             motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
             pso_study: None,
             tune_pushes_n: "200,-200".into(),
+            plan: None,
+            plan_stride: false,
+            planned_force_share: None,
+            tune_particles: 32,
+            tune_iterations: 30,
+            tune_keep_shape: false,
         }
     }
 }

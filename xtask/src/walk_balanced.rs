@@ -2,8 +2,8 @@
 //! support, no residual: gravity, the four contact spheres and the six joint torques of the
 //! balance controller of `biped_sim::balance` (computed torque with the measured foot forces,
 //! trunk held through the stance hip, SIMBICON foot placement, reference phase-locked to the
-//! robot's heel strikes). Tuned parameters come from `fixtures/walk/balanced.json` or, with
-//! `--tune`, from the swarm (snapshot rollouts in parallel). Writes the series (CSV, .sto),
+//! robot's heel strikes). The setup from the flags (parameters, plan, tuning) is in
+//! [`crate::walk_setup`]. Writes the series (CSV, .sto),
 //! figures (joint angles over the gait cycle against the human mean ± SD, torques against the
 //! limits, filmstrip, push recovery) and JSON with the issue's fields.
 
@@ -13,175 +13,15 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
 use biped_sim::balance::{
-    BalanceParams, BalanceRecorder, BalanceRun, BalanceSettings, GroundChoice, PushProtocol,
-    PushResult, Quiet, RunOptions, TuneConfig, Walker, balanced_walker, push_test, run_balanced,
-    tune,
+    BalanceRecorder, BalanceRun, GroundChoice, PushProtocol, PushResult, Quiet, RunOptions,
+    TuneConfig, Walker, balanced_walker, push_test, run_balanced, tune,
 };
-use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use crate::cli::{self, bad};
 use crate::walk::Args;
-
-/// The committed tuned parameters (`fixtures/walk/balanced.json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TunedFile {
-    /// Robot the parameters were tuned for.
-    pub robot: String,
-    /// Ground they were tuned on.
-    pub ground: String,
-    /// How they were obtained (command, budget, seed).
-    pub obtained: String,
-    /// The parameters.
-    pub params: BalanceParams,
-}
-
-/// Reads a tuned-parameter file.
-pub fn read_tuned(path: &Path) -> Result<TunedFile> {
-    let text = biped_model::read_text(path)
-        .map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
-    let f: TunedFile = serde_json::from_str(&text).map_err(|e| {
-        bad(format!(
-            "{}: line {}, column {}: {e}",
-            path.display(),
-            e.line(),
-            e.column()
-        ))
-    })?;
-    f.params
-        .validate()
-        .map_err(|e| bad(format!("{}: {e}", path.display())))?;
-    Ok(f)
-}
-
-fn ground_of(name: &str) -> Result<GroundChoice> {
-    biped_scenario::walk::ground_of(name).map_err(|m| bad(format!("--ground {m}")))
-}
-
-/// Everything a balanced run needs, from the flags.
-pub struct Setup {
-    /// The walker (plant, parameters, settings).
-    pub walker: Walker,
-    /// Robot name.
-    pub robot_name: String,
-    /// Where the parameters came from.
-    pub params_source: String,
-}
-
-/// Builds the walker from the flags (robot, ground, slope, limits, parameters, tuning).
-pub fn setup(args: &Args) -> Result<Setup> {
-    if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 3600.0) {
-        return Err(bad(format!(
-            "--seconds {}: must be in (0, 3600]",
-            args.seconds
-        )));
-    }
-    if !(args.slope_deg.is_finite() && args.slope_deg.abs() <= 20.0) {
-        return Err(bad(format!(
-            "--slope-deg {}: must be within ±20°",
-            args.slope_deg
-        )));
-    }
-    if !(args.noise_deg.is_finite() && (0.0..=10.0).contains(&args.noise_deg)) {
-        return Err(bad(format!(
-            "--noise-deg {}: must be in [0, 10]",
-            args.noise_deg
-        )));
-    }
-    let robot = match &args.robot {
-        Some(p) => {
-            let text = biped_model::read_text(p)
-                .map_err(|e| bad(format!("--robot {}: cannot read: {e}", p.display())))?;
-            biped_model::Robot::from_json_str(&text, &p.display().to_string()).map_err(bad)?
-        }
-        None => biped_model::Robot::default_robot()?,
-    };
-    let mut settings = BalanceSettings::default();
-    let limits = cli::parse_list(&args.torque_limit_nm, "--torque-limit-nm")?;
-    match limits.len() {
-        1 => settings.torque_limit_nm = [limits[0]; 6],
-        6 => settings.torque_limit_nm.copy_from_slice(&limits),
-        n => {
-            return Err(bad(format!(
-                "--torque-limit-nm: expected 1 or 6 values, got {n}"
-            )));
-        }
-    }
-    settings.validate().map_err(bad)?;
-    let (params, source) = match &args.params {
-        Some(p) => (read_tuned(p)?.params, p.display().to_string()),
-        None => (
-            biped_sim::balance::committed_params()?.0,
-            "fixtures/walk/balanced.json (embedded; tuned for the default robot)".into(),
-        ),
-    };
-    let ground = ground_of(&args.ground)?;
-    let walker = balanced_walker(
-        &robot,
-        ground,
-        args.slope_deg.to_radians(),
-        params,
-        settings,
-    )
-    .map_err(bad)?;
-    let mut s = Setup {
-        walker,
-        robot_name: robot.name.clone(),
-        params_source: source,
-    };
-    let tune_pushes = cli::parse_list(&args.tune_pushes_n, "--tune-pushes-n")?;
-    if tune_pushes.len() > 8 || tune_pushes.iter().any(|f| f.abs() > 5000.0) {
-        return Err(bad(format!(
-            "--tune-pushes-n {:?}: at most 8 pushes of at most 5000 N each",
-            args.tune_pushes_n
-        )));
-    }
-    if args.tune_robust && !args.tune {
-        return Err(bad("--tune-robust needs --tune"));
-    }
-    if args.tune {
-        let mut cfg = TuneConfig::standard(args.seed);
-        cfg.start = params;
-        cfg.pushes_n = tune_pushes;
-        let mut others = Vec::new();
-        if args.tune_robust {
-            for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
-                others.push(balanced_walker(
-                    &with_trunk_mass(&robot, trunk),
-                    ground,
-                    (args.slope_deg + slope_deg).to_radians(),
-                    params,
-                    settings,
-                )?);
-            }
-        }
-        let bar = cli::progress(cfg.iterations as u64, "tuning");
-        let t0 = Instant::now();
-        let out = biped_sim::balance::tune_on(&s.walker, &others, &cfg, |_, c| {
-            bar.set_message(format!("best cost {c:.4}"));
-            bar.inc(1);
-        })?;
-        bar.finish_and_clear();
-        s.walker = s.walker.with_params(out.params)?;
-        s.params_source = format!(
-            "--tune{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
-            if args.tune_robust {
-                " --tune-robust (also ±2° slopes, trunk mass ±20 %)"
-            } else {
-                ""
-            },
-            cfg.particles,
-            cfg.iterations,
-            cfg.window_s,
-            cfg.pushes_n,
-            cfg.seed,
-            out.cost,
-            t0.elapsed().as_secs_f64()
-        );
-    }
-    Ok(s)
-}
+pub use crate::walk_setup::{Setup, TunedFile, setup};
+use crate::walk_setup::{ground_of, with_trunk_mass};
 
 /// The motor every joint is checked against by default: the one `cargo xtask sizing`
 /// chooses for the default robot from `fixtures/motors.json` (docs/sizing.md).
@@ -274,15 +114,6 @@ impl MotorCheck {
                "rule": "after the settling time: peak |τ| ≤ motor peak, RMS τ ≤ rated (thermal), |τ| ≤ τ_peak (1 − |ω|/ω_0) at every step (no safety factor: the robot's own walk as commanded)",
                "joints": per})
     }
-}
-
-/// `robot` with its trunk mass × `factor` (the total mass follows), for the robustness cases.
-fn with_trunk_mass(robot: &biped_model::Robot, factor: f64) -> biped_model::Robot {
-    let mut r = robot.clone();
-    let dm = r.segments.trunk.mass_kg * (factor - 1.0);
-    r.segments.trunk.mass_kg += dm;
-    r.total_mass_kg += dm;
-    r
 }
 
 /// A finished balanced walk.
@@ -416,11 +247,20 @@ pub fn run(args: &Args) -> Result<()> {
         write_outputs(&b, dir, "walk_balanced")?;
         cli::write_json(&dir.join("walk.json"), &s)?;
         if args.tune {
+            let w = &b.setup.walker;
+            if let Some(plan) = w.plan() {
+                cli::write_text(
+                    &dir.join("stride_plan.json"),
+                    &(serde_json::to_string_pretty(&plan.to_file())? + "\n"),
+                )?;
+            }
             let f = TunedFile {
                 robot: b.setup.robot_name.clone(),
                 ground: args.ground.clone(),
                 obtained: b.setup.params_source.clone(),
-                params: b.setup.walker.params,
+                params: w.params,
+                plan: w.plan().map(|_| "stride_plan.json".to_string()),
+                planned_force_share: w.settings.planned_force_share,
             };
             cli::write_text(
                 &dir.join("balanced.json"),
@@ -444,190 +284,6 @@ pub fn run(args: &Args) -> Result<()> {
             b.wall_s
         );
         println!("RMS tracking error (deg): {}", s["rms_deg"]);
-    }
-    Ok(())
-}
-
-/// The balanced walk in `cargo xtask reproduce`, beside the report and supported modes.
-pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
-    let quick = rep.quick;
-    let claim_s = rep.number("sim.duration_s")?.f64()?;
-    let dir = rep.out.clone();
-    let mut a = Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
-    a.record_every = 50;
-    a.push_test = !quick;
-    let main = simulate(&a, true)?;
-    write_outputs(&main, &dir, "walk_balanced")?;
-    rep.summary("walk_balanced", summary(&main));
-    let mut long = None;
-    let mut scone = None;
-    if !quick {
-        let mut b = Args::defaults("balanced", "online", 60.0);
-        b.record_every = 1000;
-        let r = simulate(&b, false)?;
-        rep.summary("walk_balanced_60s", summary(&r));
-        long = Some(r);
-        let mut c = Args::defaults("balanced", "online", claim_s);
-        c.ground = "scone".into();
-        let r = simulate(&c, false)?;
-        rep.summary("walk_balanced_scone_ground", summary(&r));
-        scone = Some(r);
-    }
-    let sm = summary(&main);
-    let s = rep.section("Free walking (issue 10): the balanced mode");
-    s.text(
-        "The free robot: no support, no residual — gravity, four contact spheres and six joint \
-         torques. The controller tracks the scaled human reference, phase-locked to the robot's \
-         own heel strikes, by computed torque with the measured foot forces (feedforward from \
-         inverse dynamics, eq. 3.26), within the 100 N·m limits by its own allocation (no \
-         actuator clip), holds the trunk through the stance hip and places the swing foot by \
-         SIMBICON's law; the human targets carry a small periodic reshaping (12 Fourier \
-         coefficients); its 30 parameters were tuned by the project's swarm from snapshots \
-         (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
-         k = 2.89e6 N/m^1.5). See docs/walking.md.",
-    );
-    let verdict = |b: &BalancedRun| match (&b.run.fall, &b.run.diverged) {
-        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
-        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
-        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
-    };
-    s.text(format!(
-        "**The report's claim (10 s of PD+PSO walking) for the free robot**: {}{}.",
-        verdict(&main),
-        if quick { " (quick run: 2 s only)" } else { "" }
-    ));
-    let f = |k: &str| {
-        sm[k]
-            .as_f64()
-            .map(|v| format!("{v:.3}"))
-            .unwrap_or_else(|| "-".into())
-    };
-    let rms = &sm["rms_deg"];
-    s.row(
-        "balanced: walk without support",
-        format!("{claim_s} s tracked walk (Fig. 4.3)"),
-        verdict(&main),
-        "free trunk, residual exactly zero",
-    );
-    s.row(
-        "balanced: mean speed after 2 s (m/s)",
-        "0.786 (robot speed, §1.3)",
-        f("mean_speed_mps"),
-        "from the robot's own heel-strike positions",
-    );
-    s.row(
-        "balanced: stride time / length",
-        format!(
-            "human scaled: {} s / {} m",
-            f("reference_stride_time_s"),
-            f("reference_stride_length_m")
-        ),
-        format!("{} s / {} m", f("stride_time_s"), f("stride_length_m")),
-        "same-foot heel strikes after 2 s",
-    );
-    s.row(
-        "balanced: RMS error vs the human reference, hip/knee/ankle R | L (deg)",
-        "\"almost exactly\"",
-        format!(
-            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
-            rms["hip_r"].as_f64().unwrap_or(f64::NAN),
-            rms["knee_r"].as_f64().unwrap_or(f64::NAN),
-            rms["ankle_r"].as_f64().unwrap_or(f64::NAN),
-            rms["hip_l"].as_f64().unwrap_or(f64::NAN),
-            rms["knee_l"].as_f64().unwrap_or(f64::NAN),
-            rms["ankle_l"].as_f64().unwrap_or(f64::NAN)
-        ),
-        "reference re-phased at each heel strike; aim ≤ 5°",
-    );
-    let shares = |v: &Value| {
-        biped_sim::JOINT_NAMES
-            .iter()
-            .map(|j| format!("{j} {:.1} %", 100.0 * v[*j].as_f64().unwrap_or(f64::NAN)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    s.row(
-        "balanced: commanded torque over ±100 N·m (share of steps)",
-        "100 N·m motors (§1.3)",
-        shares(&sm["commanded_over_limit_fraction"]),
-        format!(
-            "planned within the limits (no clip); joint held at its limit: {}",
-            shares(&sm["at_limit_fraction"])
-        ),
-    );
-    s.row(
-        "balanced: max penetration (mm)",
-        "spheres of 30 mm",
-        f("max_penetration_mm"),
-        "aim < 10 mm (a third of the radius)",
-    );
-    if let Some(p) = main.push {
-        s.row(
-            "balanced: largest survived 0.1 s push at mid-stance, forward / backward (N·s)",
-            "—",
-            format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
-            "SIMBICON on this robot (MuJoCo): 47 / 36",
-        );
-    }
-    let mc = &main.motor;
-    s.row(
-        format!(
-            "balanced: does {} hold the robot's own walk?",
-            mc["motor"].as_str().unwrap_or("")
-        ),
-        "100 N·m motor chosen (§1.3)",
-        if mc["holds"].as_bool() == Some(true) {
-            "yes".to_string()
-        } else {
-            "no".to_string()
-        },
-        format!(
-            "per joint (peak ≤ {} N·m, RMS ≤ rated {} N·m, torque–speed envelope): {}",
-            mc["peak_nm"],
-            mc["rated_nm"],
-            biped_sim::JOINT_NAMES
-                .iter()
-                .map(|j| {
-                    let e = &mc["joints"][*j];
-                    format!(
-                        "{j} {} (RMS {:.0} N·m, margin {:.2})",
-                        if e["holds"].as_bool() == Some(true) {
-                            "holds"
-                        } else {
-                            "fails"
-                        },
-                        e["rms_nm"].as_f64().unwrap_or(f64::NAN),
-                        e["envelope_margin"].as_f64().unwrap_or(f64::NAN)
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join("; ")
-        ),
-    );
-    if let Some(l) = &long {
-        s.row("balanced: 60 s walk", "—", verdict(l), "same parameters");
-    }
-    if let Some(c) = &scone {
-        s.row(
-            "balanced on the report-era ground (SCONE E = 2e6)",
-            "—",
-            verdict(c),
-            format!(
-                "max penetration {:.1} mm",
-                c.run.metrics.max_penetration_m * 1e3
-            ),
-        );
-    }
-    s.figure(
-        "balanced: joint angles over the gait cycle against the human mean ± SD",
-        "walk_balanced_cycle",
-    );
-    s.figure(
-        "balanced: commanded torques and demand against the limits",
-        "walk_balanced_torques",
-    );
-    if main.push.is_some() {
-        s.figure("balanced: push recovery", "walk_balanced_push");
     }
     Ok(())
 }
@@ -724,13 +380,16 @@ pub fn robustness(args: &Args) -> Result<Value> {
         } else {
             GroundChoice::Stiffness(k0 * c.stiffness)
         };
-        let w = balanced_walker(
+        let mut w = balanced_walker(
             &robot,
             ground,
             c.slope_deg.to_radians(),
             base.walker.params,
             base.walker.settings,
         )?;
+        if let Some(plan) = base.walker.plan() {
+            w = w.with_plan(plan.clone())?;
+        }
         let start = w.initial_state(0.2);
         let mut opts = RunOptions::plain(args.seconds);
         opts.noise_rad = c.noise_deg.to_radians();

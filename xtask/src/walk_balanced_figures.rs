@@ -16,7 +16,7 @@ use crate::plot::{Figure, Panel, Series};
 use crate::walk::col;
 use crate::walk_balanced::BalancedRun;
 
-const HUMAN: [&str; 6] = [
+pub(crate) const HUMAN: [&str; 6] = [
     "hip_flexion_r",
     "knee_angle_r",
     "ankle_angle_r",

@@ -172,3 +172,92 @@ fn sizing_the_free_walk_gives_back_its_own_torques() {
         assert!(f.as_f64().expect("fraction") <= 0.01, "{f}");
     }
 }
+
+#[test]
+fn plan_flags_bad_input_is_one_line_and_exit_2() {
+    assert_bad(
+        &["walk", "--mode", "balanced", "--plan", "no/such/plan.json"],
+        "--plan",
+    );
+    // A robot file is not a plan: the JSON error names the file, line and column.
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--plan",
+            "fixtures/robot.json",
+        ],
+        "line",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--planned-force-share", "0.5"],
+        "needs a planned stride",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--plan",
+            "fixtures/walk/stride_plan.json",
+            "--planned-force-share",
+            "2",
+        ],
+        "planned_force_share",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--plan",
+            "fixtures/walk/stride_plan.json",
+            "--plan-stride",
+        ],
+        "give one",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--tune-keep-shape"],
+        "--tune-keep-shape needs --tune",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--tune",
+            "--tune-particles",
+            "1",
+        ],
+        "--tune-particles",
+    );
+}
+
+#[test]
+fn the_planned_set_replays_with_its_plan_and_human_stride_timing() {
+    // fixtures/walk/balanced_planned.json names its plan (stride_plan.json beside it): the
+    // walk tracks it, and its stride time is the human's within 10 % (issue 10's aim; the
+    // committed run measured 1.227 s against 1.226 s over 10 s).
+    let (code, out, err) = xtask(&[
+        "walk",
+        "--mode",
+        "balanced",
+        "--seconds",
+        "6",
+        "--params",
+        "fixtures/walk/balanced_planned.json",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
+    assert_eq!(v["tracks"], "planned stride (biped_sim::stride)");
+    assert_eq!(v["planned_force_share"], 0.5);
+    let st = v["stride_time_s"].as_f64().expect("stride");
+    let reference = v["reference_stride_time_s"].as_f64().expect("reference");
+    assert!(
+        (st - reference).abs() <= 0.1 * reference,
+        "{st} vs {reference}"
+    );
+}

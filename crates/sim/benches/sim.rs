@@ -109,6 +109,29 @@ fn balanced(c: &mut Criterion) {
             one.install(|| black_box(run_balanced(&w, &s0, &RunOptions::plain(10.0), &mut Quiet)))
         })
     });
+    // The second committed set, tracking the committed plan with half the planned forces.
+    let planned_path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/walk/balanced_planned.json"
+    );
+    let pv: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(planned_path).expect("fixture"))
+            .expect("json");
+    let pparams: BalanceParams = serde_json::from_value(pv["params"].clone()).expect("params");
+    let settings = BalanceSettings {
+        planned_force_share: pv["planned_force_share"].as_f64().expect("share"),
+        ..BalanceSettings::default()
+    };
+    let wp = balanced_walker(&robot, GroundChoice::RubberSole, 0.0, pparams, settings)
+        .expect("walker")
+        .with_plan(biped_sim::balance::embedded_plan().expect("plan"))
+        .expect("plan");
+    let sp = wp.initial_state(0.2);
+    group.bench_function("walk_10s_planned_1t", |b| {
+        b.iter(|| {
+            one.install(|| black_box(run_balanced(&wp, &sp, &RunOptions::plain(10.0), &mut Quiet)))
+        })
+    });
     let jobs: Vec<usize> = (0..16).collect();
     for threads in [1, 2] {
         let p = pool(threads);

@@ -41,6 +41,7 @@ mod schedule;
 mod snapshot;
 mod stats;
 mod stick;
+pub mod stride;
 pub mod support;
 mod target;
 

@@ -9,8 +9,9 @@
 //!   `min_step_fraction`·T after the previous one. At a strike of the right (left) foot the
 //!   clock should read 0 (φ_L·T): the difference, wrapped to ±T/2, is spread over the next
 //!   steps with time constant `phase_blend_s` (re-phasing without a jump).
-//! - **Targets**: joints q_ref(c) (human, scaled; report §4.2) plus the tuned periodic
-//!   reshaping Δq(ψ) of [`crate::balance::shape`], trunk pitch p_ref(c) + lean.
+//! - **Targets**: joints q_ref(c) (human, scaled; report §4.2, or a planned consistent
+//!   stride, module [`crate::balance::tracked`]) plus the tuned periodic reshaping Δq(ψ) of
+//!   [`crate::balance::shape`], trunk pitch p_ref(c) + lean.
 //!   The swing thigh's target is in the world frame, θ_d = p_ref + q_ref,hip + c_d (d − d_ref)
 //!   plus c_v (v − v_ref) after the reference's toe-off: SIMBICON's placement law on the
 //!   deviations of the COM position from the stance ankle, d, and COM velocity, v.
@@ -26,19 +27,19 @@ use biped_dyn::{Body, NQ, State, add_point_force, center_of_mass, linear_momentu
 
 use crate::balance::alloc::{AllocInput, AllocOutput, allocate_torques};
 use crate::balance::params::{BalanceParams, BalanceSettings};
-use crate::balance::shape::shaped_targets;
 use crate::fall::joint_rate_runaway;
 use crate::pd::NJOINT;
 use crate::plant::{Divergence, Plant, Workspace};
+use crate::stride::StridePlan;
 
 /// Samples per stride of the reference COM tables.
-const TABLE_N: usize = 200;
+pub(crate) const TABLE_N: usize = 200;
 
 /// Reference COM position relative to each ankle and COM velocity over one stride.
 #[derive(Debug, Clone)]
-struct PlacementTable {
-    d_ref: [[f64; TABLE_N]; 2],
-    v_ref: [f64; TABLE_N],
+pub(crate) struct PlacementTable {
+    pub(crate) d_ref: [[f64; TABLE_N]; 2],
+    pub(crate) v_ref: [f64; TABLE_N],
 }
 
 /// Everything immutable of a balanced walk, shared by every worker.
@@ -50,8 +51,9 @@ pub struct Walker {
     pub params: BalanceParams,
     /// The fixed settings.
     pub settings: BalanceSettings,
-    table: Box<PlacementTable>,
+    pub(crate) table: Box<PlacementTable>,
     trunk_com_local: [f64; 2],
+    pub(crate) plan: Option<std::sync::Arc<StridePlan>>,
 }
 
 /// The balanced walk's state: dynamics state and the controller's memory (`Copy`).
@@ -127,31 +129,20 @@ impl Walker {
     ) -> Result<Self, crate::SimError> {
         params.validate()?;
         settings.validate()?;
-        let model = &plant.model;
-        let mut data = biped_dyn::Data::new(model);
-        let period = plant.target.reference().stride_time_s();
-        let mut table = Box::new(PlacementTable {
-            d_ref: [[0.0; TABLE_N]; 2],
-            v_ref: [0.0; TABLE_N],
-        });
-        for i in 0..TABLE_N {
-            let c = period * i as f64 / TABLE_N as f64;
-            let (q, qd) = plant.target.state(c);
-            biped_dyn::kinematics(model, &mut data, &q, &qd);
-            let com = center_of_mass(model, &data);
-            let p = linear_momentum(model, &data);
-            table.d_ref[0][i] = com[0] - data.joint_pos_m[2][0];
-            table.d_ref[1][i] = com[0] - data.joint_pos_m[4][0];
-            table.v_ref[i] = p[0] / model.total_mass_kg;
-        }
-        let trunk_com_local = model.com_local_m[Body::Trunk as usize];
-        Ok(Walker {
+        let trunk_com_local = plant.model.com_local_m[Body::Trunk as usize];
+        let mut w = Walker {
+            table: Box::new(PlacementTable {
+                d_ref: [[0.0; TABLE_N]; 2],
+                v_ref: [0.0; TABLE_N],
+            }),
             plant,
             params,
             settings,
-            table,
             trunk_com_local,
-        })
+            plan: None,
+        };
+        w.tabulate();
+        Ok(w)
     }
 
     /// The same walker with other parameters.
@@ -177,7 +168,7 @@ impl Walker {
     pub fn initial_state(&self, phase0: f64) -> WalkerState {
         let period = self.stride_time_s();
         let c = phase0 * period;
-        let (mut q, qd) = self.plant.target.state(c);
+        let (mut q, qd) = self.tracked_state(c);
         // Start pressed into the ground by the static penetration of one foot (two spheres)
         // under the robot's weight, so that it does not drop at t = 0.
         let m = &self.plant.model;
@@ -206,6 +197,9 @@ impl Walker {
 
     /// Reference pitch (rad) and its two derivatives at clock `c`.
     fn pitch_ref(&self, c: f64) -> [f64; 3] {
+        if let Some(plan) = &self.plan {
+            return plan.pitch(c);
+        }
         match self.plant.target.reference().pelvis(c) {
             Some((p, pd, pdd)) => [p[2], pd[2], pdd[2]],
             None => [0.0; 3],
@@ -240,7 +234,7 @@ impl Walker {
         // q̇_ref − o/τ, q̈_ref + o/τ².
         let tau_b = set.phase_blend_s;
         let o = s.offset;
-        let (mut qr, mut qdr, mut qddr) = shaped_targets(&self.plant.target, &p.shape, c);
+        let (mut qr, mut qdr, mut qddr) = self.targets(&p.shape, c);
         let [pr0, pdr0, pddr0] = self.pitch_ref(c);
         for j in 0..NJOINT {
             qr[j] += o[j];
@@ -265,6 +259,8 @@ impl Walker {
         };
         let contact = &plant.contact;
         let cdata = &mut ws.contact;
+        let plan = self.plan.as_deref();
+        let share = set.planned_force_share;
         let com_local = self.trunk_com_local;
         let mut placement = 0.0;
         let mut alloc = AllocOutput::default();
@@ -275,7 +271,14 @@ impl Walker {
                          qd: &[f64; NQ],
                          out: &mut [f64; NQ]| {
             contact_forces(contact, m, d, cdata, out);
-            let q_contact = *out;
+            let mut q_contact = *out;
+            if let (Some(plan), true) = (plan, share > 0.0) {
+                let planned =
+                    crate::balance::tracked::planned_contact(contact, m, d, &plan.forces(c));
+                for i in 0..NQ {
+                    q_contact[i] = (1.0 - share) * q_contact[i] + share * planned[i];
+                }
+            }
             // Foot placement from the COM relative to the stance ankle.
             let com = center_of_mass(m, d);
             let mom = linear_momentum(m, d);
@@ -375,8 +378,8 @@ impl Walker {
                 err -= period;
             }
             let new_clock = clock + err;
-            let (q_old, _, _) = shaped_targets(&plant.target, &p.shape, clock);
-            let (q_new, _, _) = shaped_targets(&plant.target, &p.shape, new_clock);
+            let (q_old, _, _) = self.targets(&p.shape, clock);
+            let (q_new, _, _) = self.targets(&p.shape, new_clock);
             for j in 0..NJOINT {
                 s.offset[j] += q_old[j] - q_new[j];
             }

@@ -232,6 +232,11 @@ pub struct BalanceSettings {
     /// When the reference reaches a heel strike before the foot lands, the clock waits for
     /// the contact up to this long, s.
     pub max_wait_s: f64,
+    /// With a planned stride (module [`crate::stride`]): the share of the contact force in
+    /// the computed torque taken from the plan's sphere forces at the clock instead of the
+    /// measured ones (0: measured only; 1: planned only — then, on the plan, the torques
+    /// are the plan's own, with its push-off in double support).
+    pub planned_force_share: f64,
 }
 
 impl Default for BalanceSettings {
@@ -244,6 +249,7 @@ impl Default for BalanceSettings {
             toe_off_phase: 0.635,
             strike_window_phase: 0.8,
             max_wait_s: 0.15,
+            planned_force_share: 0.0,
         }
     }
 }
@@ -269,6 +275,12 @@ impl BalanceSettings {
                 1.0,
             ),
             ("balance.max_wait_s", self.max_wait_s, -1e-12, 1.0),
+            (
+                "balance.planned_force_share",
+                self.planned_force_share,
+                -1e-12,
+                1.0,
+            ),
         ] {
             if !(v.is_finite() && v > lo && v <= hi) {
                 return Err(SimError::BadSetting {

@@ -30,6 +30,44 @@ pub fn committed_params() -> Result<(BalanceParams, String), SimError> {
     Ok((p, v["obtained"].as_str().unwrap_or("").to_string()))
 }
 
+/// `fixtures/walk/stride_plan.json`, embedded: the default robot's planned stride on the
+/// default ground (module [`crate::stride`]).
+pub const STRIDE_PLAN_JSON: &str = include_str!("../../../../fixtures/walk/stride_plan.json");
+
+/// The embedded plan of the default robot.
+pub fn embedded_plan() -> Result<crate::stride::StridePlan, SimError> {
+    let f: crate::stride::PlanFile =
+        serde_json::from_str(STRIDE_PLAN_JSON).map_err(|e| SimError::BadSetting {
+            field: "fixtures/walk/stride_plan.json".into(),
+            message: e.to_string(),
+        })?;
+    crate::stride::StridePlan::from_file(&f)
+}
+
+/// What the committed set tracks: `Some((plan, planned_force_share))` when
+/// `fixtures/walk/balanced.json` names the embedded plan (`"plan": "stride_plan.json"`),
+/// `None` when it tracks the scaled human reference itself.
+pub fn committed_plan() -> Result<Option<(crate::stride::StridePlan, f64)>, SimError> {
+    let bad = |m: String| SimError::BadSetting {
+        field: "fixtures/walk/balanced.json".into(),
+        message: m,
+    };
+    let v: Value = serde_json::from_str(BALANCED_JSON).map_err(|e| bad(e.to_string()))?;
+    match v.get("plan").and_then(Value::as_str) {
+        None => Ok(None),
+        Some("stride_plan.json") => {
+            let share = v
+                .get("planned_force_share")
+                .and_then(Value::as_f64)
+                .unwrap_or(0.0);
+            Ok(Some((embedded_plan()?, share)))
+        }
+        Some(other) => Err(bad(format!(
+            "plan {other:?}: only the embedded \"stride_plan.json\" can be named here"
+        ))),
+    }
+}
+
 fn num(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
 }
@@ -59,6 +97,8 @@ pub fn summary_json(
         "mode": "balanced",
         "robot": robot_name,
         "params_source": params_source,
+        "tracks": if w.plan().is_some() { "planned stride (biped_sim::stride)" } else { "scaled human reference" },
+        "planned_force_share": w.settings.planned_force_share,
         "completed": r.survived(),
         "fell": r.fall.is_some(),
         "fall_time_s": r.fall.map(|f| num(f.0)).unwrap_or(Value::Null),

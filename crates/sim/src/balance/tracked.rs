@@ -1,0 +1,124 @@
+//! What the balanced walker tracks (issue 10): the scaled human reference reshaped by the
+//! tuned periodic offset (module [`crate::balance::shape`]), or a planned, dynamically
+//! consistent stride (module [`crate::stride`]) plus the same offset; the COM tables of the
+//! placement law from whichever is tracked; and, with a plan, the generalised force
+//! J_GRFᵀ F of the plan's sphere forces at the robot's current configuration (report
+//! eq. 3.21–3.24), which the computed torque blends with the measured one
+//! (`BalanceSettings::planned_force_share`).
+
+use biped_dyn::{NQ, add_point_force, center_of_mass, linear_momentum};
+
+use crate::balance::control::{TABLE_N, Walker};
+use crate::balance::shape::{shape_offsets, shaped_targets};
+use crate::pd::NJOINT;
+use crate::stride::StridePlan;
+
+/// J_GRFᵀ F of sphere forces `f` (f_n, f_t per sphere in the ground frame) at each
+/// sphere's lowest point, from the kinematics in `d`.
+pub(crate) fn planned_contact(
+    contact: &biped_contact::ContactModel,
+    m: &biped_dyn::Model,
+    d: &biped_dyn::Data,
+    f: &[f64; 8],
+) -> [f64; NQ] {
+    let n = contact.ground.normal();
+    let t = contact.ground.tangent();
+    let mut out = [0.0; NQ];
+    for (s, sph) in contact.spheres.iter().enumerate() {
+        let c = biped_dyn::point_position(m, d, sph.body, sph.center_local_m);
+        let p = [c[0] - sph.radius_m * n[0], c[1] - sph.radius_m * n[1]];
+        let (fnn, ft) = (f[2 * s], f[2 * s + 1]);
+        add_point_force(
+            d,
+            sph.body,
+            p,
+            [fnn * n[0] + ft * t[0], fnn * n[1] + ft * t[1]],
+            &mut out,
+        );
+    }
+    out
+}
+
+impl Walker {
+    /// The same walker tracking a planned stride (module [`crate::stride`]) instead of the
+    /// human reference itself; errors are still measured against the human. The plan must
+    /// have the reference's stride time and left-heel-strike phase.
+    pub fn with_plan(&self, plan: StridePlan) -> Result<Self, crate::SimError> {
+        let r = self.plant.target.reference();
+        if (plan.period_s - r.stride_time_s()).abs() > 1e-9
+            || (plan.left_phase - r.left_phase()).abs() > 1e-9
+        {
+            return Err(crate::SimError::BadSetting {
+                field: "stride_plan".into(),
+                message: format!(
+                    "planned for a stride of {} s (left strike at {}), but this robot's \
+                     reference has {} s ({}): plan it for this robot",
+                    plan.period_s,
+                    plan.left_phase,
+                    r.stride_time_s(),
+                    r.left_phase()
+                ),
+            });
+        }
+        let mut w = self.clone();
+        w.plan = Some(std::sync::Arc::new(plan));
+        w.tabulate();
+        Ok(w)
+    }
+
+    /// The planned stride the walker tracks, if any.
+    pub fn plan(&self) -> Option<&StridePlan> {
+        self.plan.as_deref()
+    }
+
+    /// The tracked full state (plan or human reference) at clock `c`.
+    pub(crate) fn tracked_state(&self, c: f64) -> ([f64; NQ], [f64; NQ]) {
+        match &self.plan {
+            Some(p) => {
+                let (q, qd, _) = p.state(c);
+                (q, qd)
+            }
+            None => self.plant.target.state(c),
+        }
+    }
+
+    /// Tabulates the tracked COM over one stride (the placement law's references).
+    pub(crate) fn tabulate(&mut self) {
+        let model = &self.plant.model;
+        let mut data = biped_dyn::Data::new(model);
+        let period = self.stride_time_s();
+        for i in 0..TABLE_N {
+            let c = period * i as f64 / TABLE_N as f64;
+            let (q, qd) = self.tracked_state(c);
+            biped_dyn::kinematics(model, &mut data, &q, &qd);
+            let com = center_of_mass(model, &data);
+            let p = linear_momentum(model, &data);
+            self.table.d_ref[0][i] = com[0] - data.joint_pos_m[2][0];
+            self.table.d_ref[1][i] = com[0] - data.joint_pos_m[4][0];
+            self.table.v_ref[i] = p[0] / model.total_mass_kg;
+        }
+    }
+
+    /// Joint targets at clock `c` with the reshaping `shape`: the plan's joints (or the
+    /// human's) plus the periodic offset.
+    pub(crate) fn targets(
+        &self,
+        shape: &[f64; crate::balance::shape::NSHAPE],
+        c: f64,
+    ) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
+        match &self.plan {
+            None => shaped_targets(&self.plant.target, shape, c),
+            Some(plan) => {
+                let (mut q, mut qd, mut qdd) = plan.joints(c);
+                let period = plan.period_s;
+                let (sq, sqd, sqdd) = shape_offsets(shape, c / period, plan.left_phase, period);
+                for j in 0..NJOINT {
+                    q[j] += sq[j];
+                    qd[j] += sqd[j];
+                    qdd[j] += sqdd[j];
+                }
+                (q, qd, qdd)
+            }
+        }
+    }
+}

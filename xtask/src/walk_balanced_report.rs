@@ -1,0 +1,194 @@
+//! The balanced free walk in `cargo xtask reproduce` (issue 10), beside the report and
+//! supported modes: 10 s with its figures and the push test, 60 s and the report-era ground
+//! in the full run; one line on whether the report's claim (10 s of PD+PSO walking) is met by
+//! the free robot.
+
+use anyhow::Result;
+use serde_json::Value;
+
+use crate::walk::Args;
+use crate::walk_balanced::{BalancedRun, simulate, summary, write_outputs};
+
+/// The balanced walk in `cargo xtask reproduce`, beside the report and supported modes.
+pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
+    let quick = rep.quick;
+    let claim_s = rep.number("sim.duration_s")?.f64()?;
+    let dir = rep.out.clone();
+    let mut a = Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
+    a.record_every = 50;
+    a.push_test = !quick;
+    let main = simulate(&a, true)?;
+    write_outputs(&main, &dir, "walk_balanced")?;
+    rep.summary("walk_balanced", summary(&main));
+    let mut long = None;
+    let mut scone = None;
+    if !quick {
+        let mut b = Args::defaults("balanced", "online", 60.0);
+        b.record_every = 1000;
+        let r = simulate(&b, false)?;
+        rep.summary("walk_balanced_60s", summary(&r));
+        long = Some(r);
+        let mut c = Args::defaults("balanced", "online", claim_s);
+        c.ground = "scone".into();
+        let r = simulate(&c, false)?;
+        rep.summary("walk_balanced_scone_ground", summary(&r));
+        scone = Some(r);
+    }
+    let sm = summary(&main);
+    let s = rep.section("Free walking (issue 10): the balanced mode");
+    s.text(
+        "The free robot: no support, no residual — gravity, four contact spheres and six joint \
+         torques. The controller tracks the scaled human reference, phase-locked to the robot's \
+         own heel strikes, by computed torque with the measured foot forces (feedforward from \
+         inverse dynamics, eq. 3.26), within the 100 N·m limits by its own allocation (no \
+         actuator clip), holds the trunk through the stance hip and places the swing foot by \
+         SIMBICON's law; the human targets carry a small periodic reshaping (12 Fourier \
+         coefficients); its 30 parameters were tuned by the project's swarm from snapshots \
+         (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
+         k = 2.89e6 N/m^1.5). See docs/walking.md.",
+    );
+    let verdict = |b: &BalancedRun| match (&b.run.fall, &b.run.diverged) {
+        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
+        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
+        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
+    };
+    s.text(format!(
+        "**The report's claim (10 s of PD+PSO walking) for the free robot**: {}{}.",
+        verdict(&main),
+        if quick { " (quick run: 2 s only)" } else { "" }
+    ));
+    let f = |k: &str| {
+        sm[k]
+            .as_f64()
+            .map(|v| format!("{v:.3}"))
+            .unwrap_or_else(|| "-".into())
+    };
+    let rms = &sm["rms_deg"];
+    s.row(
+        "balanced: walk without support",
+        format!("{claim_s} s tracked walk (Fig. 4.3)"),
+        verdict(&main),
+        "free trunk, residual exactly zero",
+    );
+    s.row(
+        "balanced: mean speed after 2 s (m/s)",
+        "0.786 (robot speed, §1.3)",
+        f("mean_speed_mps"),
+        "from the robot's own heel-strike positions",
+    );
+    s.row(
+        "balanced: stride time / length",
+        format!(
+            "human scaled: {} s / {} m",
+            f("reference_stride_time_s"),
+            f("reference_stride_length_m")
+        ),
+        format!("{} s / {} m", f("stride_time_s"), f("stride_length_m")),
+        "same-foot heel strikes after 2 s",
+    );
+    s.row(
+        "balanced: RMS error vs the human reference, hip/knee/ankle R | L (deg)",
+        "\"almost exactly\"",
+        format!(
+            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
+            rms["hip_r"].as_f64().unwrap_or(f64::NAN),
+            rms["knee_r"].as_f64().unwrap_or(f64::NAN),
+            rms["ankle_r"].as_f64().unwrap_or(f64::NAN),
+            rms["hip_l"].as_f64().unwrap_or(f64::NAN),
+            rms["knee_l"].as_f64().unwrap_or(f64::NAN),
+            rms["ankle_l"].as_f64().unwrap_or(f64::NAN)
+        ),
+        "reference re-phased at each heel strike; aim ≤ 5°",
+    );
+    let shares = |v: &Value| {
+        biped_sim::JOINT_NAMES
+            .iter()
+            .map(|j| format!("{j} {:.1} %", 100.0 * v[*j].as_f64().unwrap_or(f64::NAN)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    s.row(
+        "balanced: commanded torque over ±100 N·m (share of steps)",
+        "100 N·m motors (§1.3)",
+        shares(&sm["commanded_over_limit_fraction"]),
+        format!(
+            "planned within the limits (no clip); joint held at its limit: {}",
+            shares(&sm["at_limit_fraction"])
+        ),
+    );
+    s.row(
+        "balanced: max penetration (mm)",
+        "spheres of 30 mm",
+        f("max_penetration_mm"),
+        "aim < 10 mm (a third of the radius)",
+    );
+    if let Some(p) = main.push {
+        s.row(
+            "balanced: largest survived 0.1 s push at mid-stance, forward / backward (N·s)",
+            "—",
+            format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
+            "SIMBICON on this robot (MuJoCo): 47 / 36",
+        );
+    }
+    let mc = &main.motor;
+    s.row(
+        format!(
+            "balanced: does {} hold the robot's own walk?",
+            mc["motor"].as_str().unwrap_or("")
+        ),
+        "100 N·m motor chosen (§1.3)",
+        if mc["holds"].as_bool() == Some(true) {
+            "yes".to_string()
+        } else {
+            "no".to_string()
+        },
+        format!(
+            "per joint (peak ≤ {} N·m, RMS ≤ rated {} N·m, torque–speed envelope): {}",
+            mc["peak_nm"],
+            mc["rated_nm"],
+            biped_sim::JOINT_NAMES
+                .iter()
+                .map(|j| {
+                    let e = &mc["joints"][*j];
+                    format!(
+                        "{j} {} (RMS {:.0} N·m, margin {:.2})",
+                        if e["holds"].as_bool() == Some(true) {
+                            "holds"
+                        } else {
+                            "fails"
+                        },
+                        e["rms_nm"].as_f64().unwrap_or(f64::NAN),
+                        e["envelope_margin"].as_f64().unwrap_or(f64::NAN)
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+    );
+    if let Some(l) = &long {
+        s.row("balanced: 60 s walk", "—", verdict(l), "same parameters");
+    }
+    if let Some(c) = &scone {
+        s.row(
+            "balanced on the report-era ground (SCONE E = 2e6)",
+            "—",
+            verdict(c),
+            format!(
+                "max penetration {:.1} mm",
+                c.run.metrics.max_penetration_m * 1e3
+            ),
+        );
+    }
+    s.figure(
+        "balanced: joint angles over the gait cycle against the human mean ± SD",
+        "walk_balanced_cycle",
+    );
+    s.figure(
+        "balanced: commanded torques and demand against the limits",
+        "walk_balanced_torques",
+    );
+    if main.push.is_some() {
+        s.figure("balanced: push recovery", "walk_balanced_push");
+    }
+    Ok(())
+}

@@ -1,0 +1,244 @@
+//! The consistent stride and the walk that tracks it in `cargo xtask reproduce` (issue 10):
+//! the plan of the default robot (planned afresh in the full run, the committed one checked
+//! in `--quick`) against the issue's collocation numbers, and the second committed set
+//! (`fixtures/walk/balanced_planned.json`) walking on it.
+
+use anyhow::Result;
+use biped_sim::balance::Walker;
+use biped_sim::stride::{PlanSettings, StridePlan};
+
+use crate::cli;
+use crate::walk_plan::{plan_with, read_plan, write_plan_files};
+
+/// `fixtures/walk/stride_plan.json`: the committed plan of the default robot on the
+/// default ground (made by `cargo xtask walk --mode balanced --plan-stride --out DIR`).
+pub const COMMITTED_PLAN: &str = "walk/stride_plan.json";
+
+/// `reproduce`: the dynamically consistent stride of the default robot. The full run plans
+/// it afresh (about a minute) and compares with the committed plan; `--quick` checks the
+/// committed plan only.
+pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
+    let robot = biped_model::Robot::default_robot()?;
+    let (params, _) = biped_sim::balance::committed_params()?;
+    let walker = biped_sim::balance::balanced_walker(
+        &robot,
+        biped_sim::balance::GroundChoice::RubberSole,
+        0.0,
+        params,
+        biped_sim::balance::BalanceSettings::default(),
+    )?;
+    let committed = read_plan(&cli::fixture(COMMITTED_PLAN))?;
+    let (plan, summary) = if rep.quick {
+        (committed.clone(), None)
+    } else {
+        let (p, s) = plan_with(&walker, &PlanSettings::default())?;
+        (p, Some(s))
+    };
+    let dir = rep.out.clone();
+    write_plan_files(&plan, summary.as_ref(), &walker, &dir)?;
+    let plant = &walker.plant;
+    let check = plan.check(&plant.model, &plant.contact);
+    let dev = deviation_from_human(&plan, &walker);
+    let mean = dev.iter().sum::<f64>() / 6.0;
+    rep.summary(
+        "stride_plan",
+        serde_json::json!({
+            "rms_joint_deviation_deg": dev,
+            "check": check,
+            "summary": summary,
+            "planned_afresh": !rep.quick,
+        }),
+    );
+    let quick = rep.quick;
+    let s = rep.section("Free walking (issue 10): the dynamically consistent stride");
+    s.text(
+        "The periodic stride closest to the scaled human one that this robot can make with \
+         its six joint torques alone: every coordinate is the human's plus a periodic spline \
+         correction, the sphere forces are unknowns, and Levenberg–Marquardt minimises the \
+         trunk force the motion would need (it must vanish), the torque over ±100 N·m, the \
+         distance from the human angles and the contact conditions (force only on the ground, \
+         no sliding, Coulomb cone). `biped_sim::stride`, docs/walking.md.",
+    );
+    if quick {
+        s.text("Quick run: the committed plan (fixtures/walk/stride_plan.json) is checked, not re-planned.");
+    }
+    s.row(
+        "plan: RMS from the human, hip/knee/ankle R | L (deg)",
+        "collocation (OpenSim Moco, issue 10): 0.9–1.9 per joint",
+        format!(
+            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
+            dev[0], dev[1], dev[2], dev[3], dev[4], dev[5]
+        ),
+        "the plan at its 200 nodes against the scaled human reference",
+    );
+    s.row(
+        "plan: mean RMS from the human (deg)",
+        "1.44 (Moco, ±100 N·m)",
+        format!("{mean:.2}"),
+        "our contact: rigid ground with penalised complementarity; Moco's: compliant spheres",
+    );
+    s.row(
+        "plan: trunk force it still needs, RMS x / y / pitch",
+        "0 (no actuator on the trunk)",
+        format!(
+            "{:.1e} N / {:.1e} N / {:.1e} N·m",
+            check.base_residual_rms[0], check.base_residual_rms[1], check.base_residual_rms[2]
+        ),
+        "recomputed from the plan's own splines and forces",
+    );
+    let tp = check.torque_peak_nm;
+    s.row(
+        "plan: joint-torque peaks hip/knee/ankle R | L (N·m)",
+        "±100 (motors)",
+        format!(
+            "{:.0}/{:.0}/{:.0} | {:.0}/{:.0}/{:.0}",
+            tp[0], tp[1], tp[2], tp[3], tp[4], tp[5]
+        ),
+        "penalised above the limit",
+    );
+    s.row(
+        "plan: contact conditions",
+        "—",
+        format!(
+            "loaded gap ≤ {:.1} mm, penetration ≤ {:.1} mm, slip ≤ {:.3} m/s, |f_t|/f_n ≤ {:.2}, f_n ≥ {:.1} N",
+            check.loaded_gap_mm,
+            check.penetration_mm,
+            check.loaded_slip_mps,
+            check.max_friction_ratio,
+            check.min_normal_n
+        ),
+        "penalties, not hard constraints: the residual violations are shown",
+    );
+    if let Some(sm) = &summary {
+        s.row(
+            "plan: wall time",
+            "—",
+            format!("{:.0} s", sm.wall_s),
+            "Levenberg–Marquardt, 3 stages, Jacobian rows in parallel",
+        );
+    }
+    s.figure(
+        "The planned stride: joint angles against the human mean ± SD, joint torques, sphere forces",
+        "stride_plan",
+    );
+    planned_walk(rep)
+}
+
+/// `fixtures/walk/balanced_planned.json`: the second committed set, tracking the plan.
+pub const PLANNED_SET: &str = "walk/balanced_planned.json";
+
+/// `reproduce`: the free walk of the second committed set, which tracks the committed
+/// plan (10 s with its figures; in the full run also 60 s and the push test).
+fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
+    use crate::walk_balanced::{simulate, summary, write_outputs};
+    let quick = rep.quick;
+    let claim_s = rep.number("sim.duration_s")?.f64()?;
+    let mut a =
+        crate::walk::Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
+    a.params = Some(cli::fixture(PLANNED_SET));
+    a.record_every = 50;
+    a.push_test = !quick;
+    let main = simulate(&a, true)?;
+    write_outputs(&main, &rep.out.clone(), "walk_planned")?;
+    let sm = summary(&main);
+    rep.summary("walk_planned", sm.clone());
+    let long = if quick {
+        None
+    } else {
+        let mut b = a.clone();
+        b.seconds = 60.0;
+        b.push_test = false;
+        b.record_every = 1000;
+        let r = simulate(&b, false)?;
+        rep.summary("walk_planned_60s", summary(&r));
+        Some(r)
+    };
+    let verdict = |b: &crate::walk_balanced::BalancedRun| match (&b.run.fall, &b.run.diverged) {
+        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
+        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
+        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
+    };
+    let f = |k: &str| {
+        sm[k]
+            .as_f64()
+            .map(|v| format!("{v:.3}"))
+            .unwrap_or_else(|| "-".into())
+    };
+    let rms = &sm["rms_deg"];
+    let g = |j: &str| rms[j].as_f64().unwrap_or(f64::NAN);
+    let s = rep.section("Free walking (issue 10): tracking the consistent stride");
+    s.text(
+        "The second committed set (fixtures/walk/balanced_planned.json): the same controller \
+         tracking the planned stride instead of the human one, with half of the contact force \
+         in its computed torque taken from the plan (the plan's push-off in double support); \
+         tuned by the swarm in two stages. It walks with the human stride timing; the default \
+         set (section above) is the more robust one. docs/walking.md item 17.",
+    );
+    s.row(
+        "planned set: walk",
+        format!("{claim_s} s"),
+        verdict(&main),
+        "free robot, residual zero",
+    );
+    s.row(
+        "planned set: mean speed (m/s)",
+        "0.786",
+        f("mean_speed_mps"),
+        "after 2 s",
+    );
+    s.row(
+        "planned set: stride time / length",
+        format!(
+            "{} s / {} m",
+            f("reference_stride_time_s"),
+            f("reference_stride_length_m")
+        ),
+        format!("{} s / {} m", f("stride_time_s"), f("stride_length_m")),
+        "same-foot heel strikes after 2 s",
+    );
+    s.row(
+        "planned set: RMS error vs the human, hip/knee/ankle R | L (deg)",
+        "≤ 5 (issue 10's aim)",
+        format!(
+            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
+            g("hip_r"),
+            g("knee_r"),
+            g("ankle_r"),
+            g("hip_l"),
+            g("knee_l"),
+            g("ankle_l")
+        ),
+        "against the human reference, not the plan",
+    );
+    if let Some(p) = &main.push {
+        s.row(
+            "planned set: largest survived push forward / backward (N·s)",
+            "≥ 50 (aim)",
+            format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
+            "0.1 s at mid-stance",
+        );
+    }
+    if let Some(l) = &long {
+        s.row("planned set: 60 s walk", "—", verdict(l), "same parameters");
+    }
+    s.figure(
+        "planned set: joint angles over the gait cycle against the human mean ± SD",
+        "walk_planned_cycle",
+    );
+    Ok(())
+}
+
+/// RMS distance of the plan's joints from the human reference over one stride, degrees.
+pub fn deviation_from_human(plan: &StridePlan, walker: &Walker) -> [f64; 6] {
+    let m = plan.node_count();
+    let mut sum = [0.0; 6];
+    for i in 0..m {
+        let t = plan.period_s * i as f64 / m as f64;
+        let (q, _, _) = plan.joints(t);
+        let (h, _, _) = walker.plant.target.joints(t);
+        for j in 0..6 {
+            sum[j] += (q[j] - h[j]).powi(2);
+        }
+    }
+    sum.map(|v| (v / m as f64).sqrt().to_degrees())
+}

@@ -1,0 +1,260 @@
+//! `walk --mode balanced`'s setup from the flags (issue 10): robot, ground, slope and
+//! torque limits; the parameters (the committed set, a `--params` file and the planned
+//! stride it names, or the swarm's with `--tune`); the plan (`--plan`, `--plan-stride`,
+//! or re-planned when the parameters' plan does not fit the robot).
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use biped_sim::balance::{
+    BalanceParams, BalanceSettings, GroundChoice, TuneConfig, Walker, balanced_walker,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::cli::{self, bad};
+use crate::walk::Args;
+
+/// The committed tuned parameters (`fixtures/walk/balanced.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TunedFile {
+    /// Robot the parameters were tuned for.
+    pub robot: String,
+    /// Ground they were tuned on.
+    pub ground: String,
+    /// How they were obtained (command, budget, seed).
+    pub obtained: String,
+    /// The parameters.
+    pub params: BalanceParams,
+    /// The planned stride they track (a `stride_plan.json` beside this file), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<String>,
+    /// With a plan: the share of the planned sphere forces in the computed torque.
+    #[serde(default)]
+    pub planned_force_share: f64,
+}
+
+/// Reads a tuned-parameter file.
+pub fn read_tuned(path: &Path) -> Result<TunedFile> {
+    let text = biped_model::read_text(path)
+        .map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
+    let f: TunedFile = serde_json::from_str(&text).map_err(|e| {
+        bad(format!(
+            "{}: line {}, column {}: {e}",
+            path.display(),
+            e.line(),
+            e.column()
+        ))
+    })?;
+    f.params
+        .validate()
+        .map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    Ok(f)
+}
+
+pub(crate) fn ground_of(name: &str) -> Result<GroundChoice> {
+    biped_scenario::walk::ground_of(name).map_err(|m| bad(format!("--ground {m}")))
+}
+
+/// Everything a balanced run needs, from the flags.
+pub struct Setup {
+    /// The walker (plant, parameters, settings).
+    pub walker: Walker,
+    /// Robot name.
+    pub robot_name: String,
+    /// Where the parameters came from.
+    pub params_source: String,
+}
+
+/// Builds the walker from the flags (robot, ground, slope, limits, parameters, tuning).
+pub fn setup(args: &Args) -> Result<Setup> {
+    if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 3600.0) {
+        return Err(bad(format!(
+            "--seconds {}: must be in (0, 3600]",
+            args.seconds
+        )));
+    }
+    if !(args.slope_deg.is_finite() && args.slope_deg.abs() <= 20.0) {
+        return Err(bad(format!(
+            "--slope-deg {}: must be within ±20°",
+            args.slope_deg
+        )));
+    }
+    if !(args.noise_deg.is_finite() && (0.0..=10.0).contains(&args.noise_deg)) {
+        return Err(bad(format!(
+            "--noise-deg {}: must be in [0, 10]",
+            args.noise_deg
+        )));
+    }
+    let robot = match &args.robot {
+        Some(p) => {
+            let text = biped_model::read_text(p)
+                .map_err(|e| bad(format!("--robot {}: cannot read: {e}", p.display())))?;
+            biped_model::Robot::from_json_str(&text, &p.display().to_string()).map_err(bad)?
+        }
+        None => biped_model::Robot::default_robot()?,
+    };
+    let mut settings = BalanceSettings::default();
+    let limits = cli::parse_list(&args.torque_limit_nm, "--torque-limit-nm")?;
+    match limits.len() {
+        1 => settings.torque_limit_nm = [limits[0]; 6],
+        6 => settings.torque_limit_nm.copy_from_slice(&limits),
+        n => {
+            return Err(bad(format!(
+                "--torque-limit-nm: expected 1 or 6 values, got {n}"
+            )));
+        }
+    }
+    settings.validate().map_err(bad)?;
+    // The parameters, and the planned stride they track (if any).
+    let (params, source, tracked) = match &args.params {
+        Some(p) => {
+            let f = read_tuned(p)?;
+            let plan = match &f.plan {
+                Some(rel) => {
+                    let path = p.parent().unwrap_or(Path::new(".")).join(rel);
+                    Some((crate::walk_plan::read_plan(&path)?, f.planned_force_share))
+                }
+                None => None,
+            };
+            (f.params, p.display().to_string(), plan)
+        }
+        None => (
+            biped_sim::balance::committed_params()?.0,
+            "fixtures/walk/balanced.json (embedded; tuned for the default robot)".into(),
+            biped_sim::balance::committed_plan()?,
+        ),
+    };
+    let share = match args.planned_force_share {
+        Some(v) => v,
+        None => tracked.as_ref().map(|t| t.1).unwrap_or(0.0),
+    };
+    settings.planned_force_share = share;
+    settings.validate().map_err(bad)?;
+    let ground = ground_of(&args.ground)?;
+    let mut walker = balanced_walker(
+        &robot,
+        ground,
+        args.slope_deg.to_radians(),
+        params,
+        settings,
+    )
+    .map_err(bad)?;
+    if args.plan.is_some() && args.plan_stride {
+        return Err(bad("--plan and --plan-stride: give one"));
+    }
+    let plan = match (&args.plan, args.plan_stride, tracked) {
+        (Some(p), _, _) => Some(crate::walk_plan::read_plan(p)?),
+        (None, true, _) => Some(crate::walk_plan::plan_for(&walker, args.out.as_deref())?),
+        (None, false, Some((plan, _))) => {
+            // A plan made for another robot needs forces on this one's trunk: plan afresh.
+            if !biped_sim::balance::plan_fits(&walker, &plan) {
+                let c = plan.check(&walker.plant.model, &walker.plant.contact);
+                eprintln!(
+                    "the parameters track a planned stride made for another robot (it would need \
+                     {:.0} N / {:.0} N / {:.1} N·m RMS on this one's trunk): planning this robot's stride",
+                    c.base_residual_rms[0], c.base_residual_rms[1], c.base_residual_rms[2]
+                );
+                Some(crate::walk_plan::plan_for(&walker, args.out.as_deref())?)
+            } else {
+                Some(plan)
+            }
+        }
+        (None, false, None) => None,
+    };
+    if plan.is_none() && share > 0.0 {
+        return Err(bad(format!(
+            "--planned-force-share {share}: needs a planned stride (--plan FILE or --plan-stride)"
+        )));
+    }
+    if let Some(plan) = &plan {
+        walker = walker.with_plan(plan.clone()).map_err(bad)?;
+    }
+    let mut s = Setup {
+        walker,
+        robot_name: robot.name.clone(),
+        params_source: source,
+    };
+    let tune_pushes = cli::parse_list(&args.tune_pushes_n, "--tune-pushes-n")?;
+    if tune_pushes.len() > 8 || tune_pushes.iter().any(|f| f.abs() > 5000.0) {
+        return Err(bad(format!(
+            "--tune-pushes-n {:?}: at most 8 pushes of at most 5000 N each",
+            args.tune_pushes_n
+        )));
+    }
+    if args.tune_robust && !args.tune {
+        return Err(bad("--tune-robust needs --tune"));
+    }
+    if args.tune_keep_shape && !args.tune {
+        return Err(bad("--tune-keep-shape needs --tune"));
+    }
+    if args.tune {
+        if !(2..=1000).contains(&args.tune_particles)
+            || !(1..=10_000).contains(&args.tune_iterations)
+        {
+            return Err(bad(format!(
+                "--tune-particles {} / --tune-iterations {}: need 2–1000 particles and 1–10000 iterations",
+                args.tune_particles, args.tune_iterations
+            )));
+        }
+        let mut cfg = TuneConfig::standard(args.seed);
+        cfg.particles = args.tune_particles;
+        cfg.iterations = args.tune_iterations;
+        cfg.start = params;
+        if args.tune_keep_shape {
+            let n = biped_sim::balance::NPARAM - biped_sim::balance::shape::NSHAPE;
+            cfg.free = (0..biped_sim::balance::NPARAM).map(|i| i < n).collect();
+        }
+        cfg.pushes_n = tune_pushes;
+        let mut others = Vec::new();
+        if args.tune_robust {
+            for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
+                let mut w = balanced_walker(
+                    &with_trunk_mass(&robot, trunk),
+                    ground,
+                    (args.slope_deg + slope_deg).to_radians(),
+                    params,
+                    settings,
+                )?;
+                if let Some(plan) = &plan {
+                    w = w.with_plan(plan.clone())?;
+                }
+                others.push(w);
+            }
+        }
+        let bar = cli::progress(cfg.iterations as u64, "tuning");
+        let t0 = Instant::now();
+        let out = biped_sim::balance::tune_on(&s.walker, &others, &cfg, |_, c| {
+            bar.set_message(format!("best cost {c:.4}"));
+            bar.inc(1);
+        })?;
+        bar.finish_and_clear();
+        s.walker = s.walker.with_params(out.params)?;
+        s.params_source = format!(
+            "--tune{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
+            if args.tune_robust {
+                " --tune-robust (also ±2° slopes, trunk mass ±20 %)"
+            } else {
+                ""
+            },
+            cfg.particles,
+            cfg.iterations,
+            cfg.window_s,
+            cfg.pushes_n,
+            cfg.seed,
+            out.cost,
+            t0.elapsed().as_secs_f64()
+        );
+    }
+    Ok(s)
+}
+
+/// `robot` with its trunk mass × `factor` (the total mass follows), for the robustness cases.
+pub(crate) fn with_trunk_mass(robot: &biped_model::Robot, factor: f64) -> biped_model::Robot {
+    let mut r = robot.clone();
+    let dm = r.segments.trunk.mass_kg * (factor - 1.0);
+    r.segments.trunk.mass_kg += dm;
+    r.total_mass_kg += dm;
+    r
+}
