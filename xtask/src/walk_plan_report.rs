@@ -109,6 +109,18 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         ),
         "penalties, not hard constraints: the residual violations are shown",
     );
+    if !quick {
+        s.row(
+            "plan: planned afresh = fixtures/walk/stride_plan.json",
+            "—",
+            if plan == committed {
+                "identical"
+            } else {
+                "differs"
+            },
+            "the solve is deterministic (samples in order, any thread count)",
+        );
+    }
     if let Some(sm) = &summary {
         s.row(
             "plan: wall time",

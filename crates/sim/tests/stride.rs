@@ -303,3 +303,36 @@ fn the_committed_plan_fits_the_default_robot_and_not_a_heavier_one() {
         / m as f64;
     approx::assert_relative_eq!(mean_y, dm * 9.81, max_relative = 0.02);
 }
+
+#[test]
+fn the_plan_is_identical_on_one_and_two_threads() {
+    use biped_sim::stride::{PlanSettings, plan_stride};
+    let plant = problem_parts();
+    let mut s = PlanSettings {
+        knots: 8,
+        samples: 32,
+        ..PlanSettings::default()
+    };
+    s.solver.max_iterations = 6;
+    s.solver.stages = vec![(1.0, 1.0), (10.0, 2.0)];
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| {
+                plan_stride(
+                    &plant.model,
+                    &plant.contact,
+                    &plant.target,
+                    [100.0; 6],
+                    &s,
+                    &mut |_, _, _| {},
+                )
+                .expect("plan")
+                .0
+            })
+    };
+    // Bit-identical: every sample writes its own rows and every sum runs in sample order.
+    assert_eq!(run(1), run(2));
+}

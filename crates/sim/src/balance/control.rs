@@ -273,8 +273,12 @@ impl Walker {
             contact_forces(contact, m, d, cdata, out);
             let mut q_contact = *out;
             if let (Some(plan), true) = (plan, share > 0.0) {
-                let planned =
-                    crate::balance::tracked::planned_contact(contact, m, d, &plan.forces(c));
+                let planned = crate::stride::sample::sphere_forces_generalised(
+                    contact,
+                    m,
+                    d,
+                    &plan.forces(c),
+                );
                 for i in 0..NQ {
                     q_contact[i] = (1.0 - share) * q_contact[i] + share * planned[i];
                 }

@@ -1,43 +1,17 @@
 //! What the balanced walker tracks (issue 10): the scaled human reference reshaped by the
 //! tuned periodic offset (module [`crate::balance::shape`]), or a planned, dynamically
-//! consistent stride (module [`crate::stride`]) plus the same offset; the COM tables of the
-//! placement law from whichever is tracked; and, with a plan, the generalised force
-//! J_GRFᵀ F of the plan's sphere forces at the robot's current configuration (report
-//! eq. 3.21–3.24), which the computed torque blends with the measured one
-//! (`BalanceSettings::planned_force_share`).
+//! consistent stride (module [`crate::stride`]) plus the same offset, and the COM tables of
+//! the placement law from whichever is tracked. With a plan, the computed torque of
+//! [`crate::balance::control`] blends the measured contact force with J_GRFᵀ F of the plan's
+//! sphere forces at the robot's configuration (report eq. 3.21–3.24,
+//! [`crate::stride::sample::sphere_forces_generalised`]; `BalanceSettings::planned_force_share`).
 
-use biped_dyn::{NQ, add_point_force, center_of_mass, linear_momentum};
+use biped_dyn::{NQ, center_of_mass, linear_momentum};
 
 use crate::balance::control::{TABLE_N, Walker};
 use crate::balance::shape::{shape_offsets, shaped_targets};
 use crate::pd::NJOINT;
 use crate::stride::StridePlan;
-
-/// J_GRFᵀ F of sphere forces `f` (f_n, f_t per sphere in the ground frame) at each
-/// sphere's lowest point, from the kinematics in `d`.
-pub(crate) fn planned_contact(
-    contact: &biped_contact::ContactModel,
-    m: &biped_dyn::Model,
-    d: &biped_dyn::Data,
-    f: &[f64; 8],
-) -> [f64; NQ] {
-    let n = contact.ground.normal();
-    let t = contact.ground.tangent();
-    let mut out = [0.0; NQ];
-    for (s, sph) in contact.spheres.iter().enumerate() {
-        let c = biped_dyn::point_position(m, d, sph.body, sph.center_local_m);
-        let p = [c[0] - sph.radius_m * n[0], c[1] - sph.radius_m * n[1]];
-        let (fnn, ft) = (f[2 * s], f[2 * s + 1]);
-        add_point_force(
-            d,
-            sph.body,
-            p,
-            [fnn * n[0] + ft * t[0], fnn * n[1] + ft * t[1]],
-            &mut out,
-        );
-    }
-    out
-}
 
 impl Walker {
     /// The same walker tracking a planned stride (module [`crate::stride`]) instead of the

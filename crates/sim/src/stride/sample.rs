@@ -111,6 +111,27 @@ pub struct SampleEval {
     pub slip_mps: [f64; 4],
 }
 
+/// J_GRFᵀ F of sphere forces `f` (f_n, f_t per sphere in the ground frame, length ≥ 8) at
+/// each sphere's lowest point (report eq. 3.21–3.24), from the kinematics in `data`.
+pub fn sphere_forces_generalised(
+    contact: &ContactModel,
+    model: &Model,
+    data: &Data,
+    f: &[f64],
+) -> [f64; NQ] {
+    let n = contact.ground.normal();
+    let t = contact.ground.tangent();
+    let mut out = [0.0; NQ];
+    for (s, sph) in contact.spheres.iter().enumerate() {
+        let c = point_position(model, data, sph.body, sph.center_local_m);
+        let p = [c[0] - sph.radius_m * n[0], c[1] - sph.radius_m * n[1]];
+        let (fnn, ft) = (f[2 * s], f[2 * s + 1]);
+        let fw = [fnn * n[0] + ft * t[0], fnn * n[1] + ft * t[1]];
+        add_point_force(data, sph.body, p, fw, &mut out);
+    }
+    out
+}
+
 /// Evaluates one sample: inverse dynamics of (q, q̇, q̈) minus the generalised force of the
 /// sphere forces `f` (f_n, f_t per sphere, ground frame).
 pub fn eval_sample(
@@ -125,7 +146,6 @@ pub fn eval_sample(
     let mut q_net = inverse_dynamics(model, &mut w.data, q, qd, qdd);
     let n = contact.ground.normal();
     let t = contact.ground.tangent();
-    let mut qc = [0.0; NQ];
     let mut gap_m = [0.0; 4];
     let mut slip_mps = [0.0; 4];
     for (s, sph) in contact.spheres.iter().enumerate() {
@@ -134,10 +154,8 @@ pub fn eval_sample(
         gap_m[s] = contact.ground.height_above(c) - sph.radius_m;
         let v = point_velocity(&w.data, sph.body, p);
         slip_mps[s] = v[0] * t[0] + v[1] * t[1];
-        let (fnn, ft) = (f[2 * s], f[2 * s + 1]);
-        let fw = [fnn * n[0] + ft * t[0], fnn * n[1] + ft * t[1]];
-        add_point_force(&w.data, sph.body, p, fw, &mut qc);
     }
+    let qc = sphere_forces_generalised(contact, model, &w.data, f);
     for i in 0..NQ {
         q_net[i] -= qc[i];
     }
