@@ -130,6 +130,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// Reads a JSON file into `T` (size-capped by `biped_model::read_text`); an unreadable file
+/// or a parse error is bad input naming `what` and the path (and line, column).
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T> {
+    let text = biped_model::read_text(path)
+        .map_err(|e| bad(format!("{what}{}: cannot read: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| {
+        bad(format!(
+            "{what}{}: line {}, column {}: {e}",
+            path.display(),
+            e.line(),
+            e.column()
+        ))
+    })
+}
+
 /// Writes pretty JSON to `path` (atomically, [`write_atomic`]).
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     let text = serde_json::to_string_pretty(value)?;

@@ -14,7 +14,7 @@ use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
 use biped_sim::balance::{
     BalanceRecorder, BalanceRun, GroundChoice, PushProtocol, PushResult, Quiet, RunOptions,
-    TuneConfig, Walker, balanced_walker, push_test, run_balanced, tune,
+    TuneConfig, Walker, push_test, run_balanced, tune,
 };
 use serde_json::{Value, json};
 
@@ -380,16 +380,7 @@ pub fn robustness(args: &Args) -> Result<Value> {
         } else {
             GroundChoice::Stiffness(k0 * c.stiffness)
         };
-        let mut w = balanced_walker(
-            &robot,
-            ground,
-            c.slope_deg.to_radians(),
-            base.walker.params,
-            base.walker.settings,
-        )?;
-        if let Some(plan) = base.walker.plan() {
-            w = w.with_plan(plan.clone())?;
-        }
+        let w = base.walker.on(&robot, ground, c.slope_deg.to_radians())?;
         let start = w.initial_state(0.2);
         let mut opts = RunOptions::plain(args.seconds);
         opts.noise_rad = c.noise_deg.to_radians();

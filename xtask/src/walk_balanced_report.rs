@@ -47,23 +47,12 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
          (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
          k = 2.89e6 N/m^1.5). See docs/walking.md.",
     );
-    let verdict = |b: &BalancedRun| match (&b.run.fall, &b.run.diverged) {
-        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
-        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
-        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
-    };
     s.text(format!(
         "**The report's claim (10 s of PD+PSO walking) for the free robot**: {}{}.",
         verdict(&main),
         if quick { " (quick run: 2 s only)" } else { "" }
     ));
-    let f = |k: &str| {
-        sm[k]
-            .as_f64()
-            .map(|v| format!("{v:.3}"))
-            .unwrap_or_else(|| "-".into())
-    };
-    let rms = &sm["rms_deg"];
+    let f = |k: &str| number_cell(&sm, k);
     s.row(
         "balanced: walk without support",
         format!("{claim_s} s tracked walk (Fig. 4.3)"),
@@ -89,15 +78,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     s.row(
         "balanced: RMS error vs the human reference, hip/knee/ankle R | L (deg)",
         "\"almost exactly\"",
-        format!(
-            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
-            rms["hip_r"].as_f64().unwrap_or(f64::NAN),
-            rms["knee_r"].as_f64().unwrap_or(f64::NAN),
-            rms["ankle_r"].as_f64().unwrap_or(f64::NAN),
-            rms["hip_l"].as_f64().unwrap_or(f64::NAN),
-            rms["knee_l"].as_f64().unwrap_or(f64::NAN),
-            rms["ankle_l"].as_f64().unwrap_or(f64::NAN)
-        ),
+        rms_cell(&sm),
         "reference re-phased at each heel strike; aim ≤ 5°",
     );
     let shares = |v: &Value| {
@@ -191,4 +172,35 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         s.figure("balanced: push recovery", "walk_balanced_push");
     }
     Ok(())
+}
+
+/// One line on how a walk ended: the fall, the stop, or the time walked.
+pub(crate) fn verdict(b: &BalancedRun) -> String {
+    match (&b.run.fall, &b.run.diverged) {
+        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
+        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
+        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
+    }
+}
+
+/// A number of a walk summary with three decimals, `-` where it is absent.
+pub(crate) fn number_cell(sm: &Value, key: &str) -> String {
+    sm[key]
+        .as_f64()
+        .map(|v| format!("{v:.3}"))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// The RMS errors of a walk summary, hip/knee/ankle right | left, degrees.
+pub(crate) fn rms_cell(sm: &Value) -> String {
+    let g = |j: &str| sm["rms_deg"][j].as_f64().unwrap_or(f64::NAN);
+    format!(
+        "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
+        g("hip_r"),
+        g("knee_r"),
+        g("ankle_r"),
+        g("hip_l"),
+        g("knee_l"),
+        g("ankle_l")
+    )
 }

@@ -16,16 +16,7 @@ use crate::cli::{self, bad};
 
 /// Reads a plan file.
 pub fn read_plan(path: &Path) -> Result<StridePlan> {
-    let text = biped_model::read_text(path)
-        .map_err(|e| bad(format!("--plan {}: cannot read: {e}", path.display())))?;
-    let f: PlanFile = serde_json::from_str(&text).map_err(|e| {
-        bad(format!(
-            "--plan {}: line {}, column {}: {e}",
-            path.display(),
-            e.line(),
-            e.column()
-        ))
-    })?;
+    let f: PlanFile = cli::read_json(path, "--plan ")?;
     StridePlan::from_file(&f).map_err(|e| bad(format!("--plan {}: {e}", path.display())))
 }
 
@@ -61,6 +52,7 @@ pub fn write_plan_files(
     dir: &Path,
 ) -> Result<()> {
     cli::ensure_dir(dir)?;
+    let q_net = plan.net_forces(&walker.plant.model, &walker.plant.contact);
     cli::write_text(
         &dir.join("stride_plan.json"),
         &serde_json::to_string_pretty(&plan.to_file())?,
@@ -72,11 +64,17 @@ pub fn write_plan_files(
         )?;
     }
     write_storage(
-        &plan_table(plan, walker)?,
+        &plan_table(plan, &q_net)?,
         &dir.join("stride_plan.sto"),
         &WriteOptions::default(),
     )?;
-    plan_figure(plan, walker, dir)
+    let limit = walker
+        .settings
+        .torque_limit_nm
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    plan_figure(plan, &q_net, limit, dir)
 }
 
 /// `--plan-stride`: plans with the default settings, writes the files into `out` when
@@ -98,7 +96,7 @@ pub fn plan_for(walker: &Walker, out: Option<&Path>) -> Result<StridePlan> {
 
 /// The plan at its nodes as a Storage table (SI; angles marked so that the writer puts
 /// them in degrees, as the walk's series).
-pub fn plan_table(plan: &StridePlan, walker: &Walker) -> Result<Table> {
+pub fn plan_table(plan: &StridePlan, q_net: &[[f64; 9]]) -> Result<Table> {
     use biped_gait::ColumnKind;
     let names = [
         "x_UB", "y_UB", "q_UB", "q_rh", "q_rk", "q_ra", "q_lh", "q_lk", "q_la",
@@ -124,10 +122,6 @@ pub fn plan_table(plan: &StridePlan, walker: &Walker) -> Result<Table> {
             table.push_kind(&format!("{name}_{what}"), ColumnKind::Other, v)?;
         }
     }
-    let plant = &walker.plant;
-    let q_net: Vec<_> = (0..m)
-        .map(|i| plan.net_force_at(&plant.model, &plant.contact, i))
-        .collect();
     for (j, name) in biped_sim::JOINT_NAMES.iter().enumerate() {
         let v = q_net.iter().map(|q| q[3 + j]).collect();
         table.push_kind(&format!("tau_{name}_Nm"), ColumnKind::Other, v)?;
@@ -146,12 +140,12 @@ pub fn plan_table(plan: &StridePlan, walker: &Walker) -> Result<Table> {
 }
 
 /// `stride_plan.{svg,png}`: the plan's six joint angles over the gait cycle against the
-/// human mean ± SD band, its joint torques against the limits, and its sphere forces.
-pub fn plan_figure(plan: &StridePlan, walker: &Walker, dir: &Path) -> Result<()> {
+/// human mean ± SD band, its joint torques `q_net` (rows 3…8) against ±`limit_nm`, and its
+/// sphere forces.
+pub fn plan_figure(plan: &StridePlan, q_net: &[[f64; 9]], limit_nm: f64, dir: &Path) -> Result<()> {
     use crate::plot::{Figure, Panel, Series};
     use biped_gait::{MEAN_STRIDE_STO, ReadOptions, parse_storage};
     let human = parse_storage(MEAN_STRIDE_STO, "mean_stride.sto", &ReadOptions::default())?;
-    let plant = &walker.plant;
     let m = plan.node_count();
     let mut panels = Vec::new();
     for j in 0..6 {
@@ -191,9 +185,6 @@ pub fn plan_figure(plan: &StridePlan, walker: &Walker, dir: &Path) -> Result<()>
             ..Panel::default()
         });
     }
-    let q_net: Vec<_> = (0..m)
-        .map(|i| plan.net_force_at(&plant.model, &plant.contact, i))
-        .collect();
     let pct = |i: usize| 100.0 * i as f64 / m as f64;
     let mut torque = Vec::new();
     for (j, name) in biped_sim::JOINT_NAMES.iter().enumerate() {
@@ -203,12 +194,7 @@ pub fn plan_figure(plan: &StridePlan, walker: &Walker, dir: &Path) -> Result<()>
             j,
         ));
     }
-    let lim = walker
-        .settings
-        .torque_limit_nm
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
+    let lim = limit_nm;
     torque.push(Series::dashed("+limit", vec![(0.0, lim), (100.0, lim)], 7));
     torque.push(Series::dashed(
         "−limit",

@@ -8,6 +8,7 @@ use biped_sim::balance::Walker;
 use biped_sim::stride::{PlanSettings, StridePlan};
 
 use crate::cli;
+use crate::walk_balanced_report::{number_cell, rms_cell, verdict};
 use crate::walk_plan::{plan_with, read_plan, write_plan_files};
 
 /// `fixtures/walk/stride_plan.json`: the committed plan of the default robot on the
@@ -165,19 +166,7 @@ fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
         rep.summary("walk_planned_60s", summary(&r));
         Some(r)
     };
-    let verdict = |b: &crate::walk_balanced::BalancedRun| match (&b.run.fall, &b.run.diverged) {
-        (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
-        (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),
-        (None, None) => format!("walks {:.0} s without falling", b.run.last.dyn_state.t),
-    };
-    let f = |k: &str| {
-        sm[k]
-            .as_f64()
-            .map(|v| format!("{v:.3}"))
-            .unwrap_or_else(|| "-".into())
-    };
-    let rms = &sm["rms_deg"];
-    let g = |j: &str| rms[j].as_f64().unwrap_or(f64::NAN);
+    let f = |k: &str| number_cell(&sm, k);
     let s = rep.section("Free walking (issue 10): tracking the consistent stride");
     s.text(
         "The second committed set (fixtures/walk/balanced_planned.json): the same controller \
@@ -211,15 +200,7 @@ fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
     s.row(
         "planned set: RMS error vs the human, hip/knee/ankle R | L (deg)",
         "≤ 5 (issue 10's aim)",
-        format!(
-            "{:.1}/{:.1}/{:.1} | {:.1}/{:.1}/{:.1}",
-            g("hip_r"),
-            g("knee_r"),
-            g("ankle_r"),
-            g("hip_l"),
-            g("knee_l"),
-            g("ankle_l")
-        ),
+        rms_cell(&sm),
         "against the human reference, not the plan",
     );
     if let Some(p) = &main.push {

@@ -37,16 +37,7 @@ pub struct TunedFile {
 
 /// Reads a tuned-parameter file.
 pub fn read_tuned(path: &Path) -> Result<TunedFile> {
-    let text = biped_model::read_text(path)
-        .map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
-    let f: TunedFile = serde_json::from_str(&text).map_err(|e| {
-        bad(format!(
-            "{}: line {}, column {}: {e}",
-            path.display(),
-            e.line(),
-            e.column()
-        ))
-    })?;
+    let f: TunedFile = cli::read_json(path, "")?;
     f.params
         .validate()
         .map_err(|e| bad(format!("{}: {e}", path.display())))?;
@@ -123,7 +114,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
         None => (
             biped_sim::balance::committed_params()?.0,
             "fixtures/walk/balanced.json (embedded; tuned for the default robot)".into(),
-            biped_sim::balance::committed_plan()?,
+            None,
         ),
     };
     let share = match args.planned_force_share {
@@ -210,17 +201,11 @@ pub fn setup(args: &Args) -> Result<Setup> {
         let mut others = Vec::new();
         if args.tune_robust {
             for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
-                let mut w = balanced_walker(
+                others.push(s.walker.on(
                     &with_trunk_mass(&robot, trunk),
                     ground,
                     (args.slope_deg + slope_deg).to_radians(),
-                    params,
-                    settings,
-                )?;
-                if let Some(plan) = &plan {
-                    w = w.with_plan(plan.clone())?;
-                }
-                others.push(w);
+                )?);
             }
         }
         let bar = cli::progress(cfg.iterations as u64, "tuning");

@@ -280,8 +280,8 @@ fn walk_balanced(
     record_every: u64,
 ) -> PyResult<WalkResult> {
     use biped_sim::balance::{
-        BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, committed_walker, run_balanced,
-        summary_json,
+        BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, balanced_walker,
+        committed_params, run_balanced, summary_json,
     };
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
         return Err(value_error(format!(
@@ -291,6 +291,7 @@ fn walk_balanced(
     if record_every == 0 {
         return Err(value_error("record_every: must be >= 1"));
     }
+    let (params, _) = committed_params().py()?;
     let default_robot;
     let (r, name) = match robot {
         Some(r) => (&r.robot, r.robot.name.clone()),
@@ -299,9 +300,14 @@ fn walk_balanced(
             (&default_robot, default_robot.name.clone())
         }
     };
-    let (w, source) = py
-        .detach(|| committed_walker(r, GroundChoice::RubberSole, 0.0, BalanceSettings::default()))
-        .py()?;
+    let w = balanced_walker(
+        r,
+        GroundChoice::RubberSole,
+        0.0,
+        params,
+        BalanceSettings::default(),
+    )
+    .py()?;
     let (run, table, wall) = py
         .detach(|| -> Result<_, biped_sim::SimError> {
             let start = w.initial_state(0.2);
@@ -312,7 +318,14 @@ fn walk_balanced(
             Ok((run, rec.to_table("walk balanced")?, wall))
         })
         .py()?;
-    let v = summary_json(&w, &run, None, &name, &source, wall);
+    let v = summary_json(
+        &w,
+        &run,
+        None,
+        &name,
+        "fixtures/walk/balanced.json (embedded)",
+        wall,
+    );
     let summary = crate::json_to_py(py, &v)?.cast_into::<PyDict>()?;
     let series = crate::storage::table_to_dict(py, &table)?
         .get_item("columns")?

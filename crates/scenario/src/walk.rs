@@ -1,9 +1,8 @@
 //! The balanced free walk of one robot (issue 10; `biped_sim::balance`): computed-torque
 //! control with the torques allocated within the limits, the human reference phase-locked to
 //! the robot's heel strikes, SIMBICON foot placement; parameters either the committed set
-//! (`fixtures/walk/balanced.json`, tuned for the default robot; with the planned stride it
-//! tracks, or one planned for this robot when that one does not fit it:
-//! `biped_sim::balance::committed_walker`) or re-tuned by the swarm for this robot. Result: the summary of `walk --mode balanced --json` (minus wall time, which
+//! (`fixtures/walk/balanced.json`, tuned for the default robot) or re-tuned by the swarm for
+//! this robot. Result: the summary of `walk --mode balanced --json` (minus wall time, which
 //! is not a property of the robot) and the numbers a design table shows.
 //!
 //! Only the balanced mode runs on a robot other than the embedded one: the report and
@@ -11,8 +10,8 @@
 
 use biped_model::Robot;
 use biped_sim::balance::{
-    BalanceSettings, GroundChoice, PushProtocol, Quiet, RunOptions, TuneConfig, committed_walker,
-    push_test, run_balanced, summary_json, tune,
+    BalanceSettings, GroundChoice, PushProtocol, Quiet, RunOptions, TuneConfig, balanced_walker,
+    committed_params, push_test, run_balanced, summary_json, tune,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -119,11 +118,12 @@ pub struct WalkSummary {
 pub fn walk_of(robot: &Robot, req: &WalkRequest) -> Result<WalkSummary, ScenarioError> {
     req.validate("walk")?;
     let ground = ground_of(&req.ground).map_err(|m| ScenarioError::spec("walk", "ground", m))?;
-    let (mut walker, mut source) =
-        committed_walker(robot, ground, 0.0, BalanceSettings::default())?;
+    let (params, mut source) = committed_params()?;
+    source = format!("fixtures/walk/balanced.json (tuned for the default robot): {source}");
+    let mut walker = balanced_walker(robot, ground, 0.0, params, BalanceSettings::default())?;
     if req.tune {
         let mut cfg = TuneConfig::standard(req.seed);
-        cfg.start = walker.params;
+        cfg.start = params;
         let out = tune(&walker, &cfg, |_, _| {})?;
         walker = walker.with_params(out.params)?;
         source = format!(

@@ -137,24 +137,6 @@ impl Target {
         self.sink_m
     }
 
-    /// The full state with accelerations (q, q̇, q̈) of eq. 3.1 on the reference at `t`
-    /// (x and pitch from the pelvis path, y from the touch spline).
-    pub fn state_acc(&self, t: f64) -> ([f64; 9], [f64; 9], [f64; 9]) {
-        let (q, qd) = self.state(t);
-        let (_, _, qddj) = self.joints(t);
-        let k = 1.0 / self.stretch;
-        let ts = t * k;
-        let inv = 1.0 / self.reference.stride_time_s();
-        let [_, _, ydd] = self.touch.eval(ts * inv);
-        let pdd = self.reference.pelvis(ts).map(|p| p.2).unwrap_or([0.0; 3]);
-        let mut qdd = [0.0; 9];
-        qdd[0] = pdd[0] * k * k;
-        qdd[1] = ydd * inv * inv * k * k;
-        qdd[2] = pdd[2] * k * k;
-        qdd[3..].copy_from_slice(&qddj);
-        (q, qd, qdd)
-    }
-
     /// The full state (q, q̇) of eq. 3.1 on the reference at `t`.
     pub fn state(&self, t: f64) -> ([f64; 9], [f64; 9]) {
         let (qj, qdj, _) = self.joints(t);

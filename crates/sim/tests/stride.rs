@@ -2,28 +2,48 @@
 //! whole residual, the plan's consistency recomputed from its own splines, and bad input.
 
 use biped_sim::balance::{GroundChoice, balanced_plant};
-use biped_sim::stride::{NF, NR, PlanFile, SampleRows, StridePlan, StrideProblem, StrideWork};
+use biped_sim::stride::{
+    NF, NR, PlanFile, PlanSettings, PlanSummary, SampleRows, StridePlan, StrideProblem, StrideWork,
+    plan_stride,
+};
 
 fn problem_parts() -> biped_sim::Plant {
     let robot = biped_model::Robot::default_robot().expect("robot");
     balanced_plant(&robot, GroundChoice::RubberSole, 0.0).expect("plant")
 }
 
-/// All residuals at (z, f).
+/// All residuals at (z, f), by the solver's own cost evaluation.
 fn residuals(p: &StrideProblem, z: &[f64], f: &[f64]) -> Vec<f64> {
-    let mut w = StrideWork::new(p.model);
     let mut r = vec![0.0; p.samples() * NR];
-    for i in 0..p.samples() {
-        let x = p.kinematics_of(z, i);
-        p.sample_residuals(
-            i,
-            &mut w,
-            &x,
-            &f[i * NF..(i + 1) * NF],
-            &mut r[i * NR..(i + 1) * NR],
-        );
-    }
+    biped_sim::stride::solve::cost_at(p, z, f, &mut r);
     r
+}
+
+/// A short, coarse plan of the default robot: `knots` knots, `samples` samples, at most
+/// `iterations` per stage of `stages`.
+fn short_plan(
+    plant: &biped_sim::Plant,
+    knots: usize,
+    samples: usize,
+    iterations: usize,
+    stages: Vec<(f64, f64)>,
+) -> (StridePlan, PlanSummary) {
+    let mut s = PlanSettings {
+        knots,
+        samples,
+        ..PlanSettings::default()
+    };
+    s.solver.max_iterations = iterations;
+    s.solver.stages = stages;
+    plan_stride(
+        &plant.model,
+        &plant.contact,
+        &plant.target,
+        [100.0; 6],
+        &s,
+        &mut |_, _, _| {},
+    )
+    .expect("plan")
 }
 
 #[test]
@@ -124,27 +144,12 @@ fn a_plan_file_with_bad_numbers_is_refused_with_the_field() {
 
 #[test]
 fn a_short_plan_removes_most_of_the_trunk_force_the_human_stride_needs() {
-    use biped_sim::stride::{PlanSettings, plan_stride};
     let plant = problem_parts();
-    let mut s = PlanSettings {
-        knots: 10,
-        samples: 50,
-        ..PlanSettings::default()
-    };
-    s.solver.max_iterations = 15;
-    s.solver.stages = vec![(1.0, 1.0), (10.0, 3.0)];
-    let (plan, summary) = plan_stride(
-        &plant.model,
-        &plant.contact,
-        &plant.target,
-        [100.0; 6],
-        &s,
-        &mut |_, _, _| {},
-    )
-    .expect("plan");
-    // The human stride with the same first-guess forces needs hundreds of newtons on the
-    // trunk (the sizing work measured 88 N / 108 N / 46 N·m RMS with the human's own GRF);
-    // the plan, recomputed from its own splines (`StridePlan::check`), needs a few.
+    let (plan, summary) = short_plan(&plant, 10, 50, 15, vec![(1.0, 1.0), (10.0, 3.0)]);
+    // The human stride needs 88 N / 108 N / 46 N·m RMS on the trunk with the human's own GRF
+    // (issue 10, from the sizing work); the bounds are about a tenth of that, and the
+    // plan, recomputed from its own splines (`StridePlan::check`), measures 0.024 / 0.006 N
+    // and 0.0015 N·m.
     let c = summary.check;
     eprintln!(
         "plan check {c:?}, deviation {:?}",
@@ -155,7 +160,8 @@ fn a_short_plan_removes_most_of_the_trunk_force_the_human_stride_needs() {
         "{c:?}"
     );
     assert!(c.base_residual_rms[2] < 2.0, "{c:?}");
-    // It stays near the human (a loose bound for this coarse, short solve).
+    // It stays near the human: measured 1.6–2.9° per joint for this coarse, short solve (the
+    // full plan: 1.1–2.0°); 20° would mean it ran away from the human start.
     for d in summary.rms_joint_deviation_deg {
         assert!(d < 20.0, "{d}");
     }
@@ -190,11 +196,9 @@ fn a_plan_for_another_stride_is_refused_by_the_walker() {
     assert!(e.contains("plan it for this robot"), "{e}");
 }
 
-/// The committed plan (`fixtures/walk/stride_plan.json`).
+/// The committed plan (`fixtures/walk/stride_plan.json`, embedded).
 fn committed_plan() -> StridePlan {
-    let text = include_str!("../../../fixtures/walk/stride_plan.json");
-    let f: PlanFile = serde_json::from_str(text).expect("plan json");
-    StridePlan::from_file(&f).expect("plan")
+    biped_sim::balance::embedded_plan().expect("plan")
 }
 
 #[test]
@@ -285,7 +289,8 @@ fn the_committed_plan_fits_the_default_robot_and_not_a_heavier_one() {
     let plan = committed_plan();
     assert!(plan_fits(&walker(&robot), &plan));
     // Trunk +20 % (7.3 kg): the plan's forces carry the default weight, so the heavier
-    // robot's trunk would need ≈ 7.3 kg × 9.81 = 72 N more: far over the 1 N of `plan_fits`.
+    // robot's trunk would need ≈ 7.35 kg × 9.807 m/s² = 72 N more: far over the 1 N of
+    // `plan_fits`.
     let mut heavy = robot.clone();
     let dm = 0.2 * heavy.segments.trunk.mass_kg;
     heavy.segments.trunk.mass_kg += dm;
@@ -297,41 +302,26 @@ fn the_committed_plan_fits_the_default_robot_and_not_a_heavier_one() {
     // a periodic cubic spline sum to zero; the pitch's centripetal part is small): the mean
     // of the y residual over the nodes is dm·g.
     let m = plan.node_count();
-    let mean_y = (0..m)
-        .map(|i| plan.net_force_at(&w.plant.model, &w.plant.contact, i)[1])
+    let mean_y = plan
+        .net_forces(&w.plant.model, &w.plant.contact)
+        .iter()
+        .map(|q| q[1])
         .sum::<f64>()
         / m as f64;
-    approx::assert_relative_eq!(mean_y, dm * 9.81, max_relative = 0.02);
+    // Measured: 72.0411 N against dm·g = 72.0400 N (1.4e-5 relative): the bound leaves room
+    // for the pitch's centripetal part only.
+    approx::assert_relative_eq!(mean_y, dm * w.plant.model.gravity_mps2, max_relative = 1e-3);
 }
 
 #[test]
 fn the_plan_is_identical_on_one_and_two_threads() {
-    use biped_sim::stride::{PlanSettings, plan_stride};
     let plant = problem_parts();
-    let mut s = PlanSettings {
-        knots: 8,
-        samples: 32,
-        ..PlanSettings::default()
-    };
-    s.solver.max_iterations = 6;
-    s.solver.stages = vec![(1.0, 1.0), (10.0, 2.0)];
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .expect("pool")
-            .install(|| {
-                plan_stride(
-                    &plant.model,
-                    &plant.contact,
-                    &plant.target,
-                    [100.0; 6],
-                    &s,
-                    &mut |_, _, _| {},
-                )
-                .expect("plan")
-                .0
-            })
+            .install(|| short_plan(&plant, 8, 32, 6, vec![(1.0, 1.0), (10.0, 2.0)]).0)
     };
     // Bit-identical: every sample writes its own rows and every sum runs in sample order.
     assert_eq!(run(1), run(2));

@@ -32,11 +32,8 @@ pub use push::{PushProtocol, PushResult, push_moment, push_test};
 pub use record::BalanceRecorder;
 pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
 pub use setup::{
-    GroundChoice, balanced_plant, balanced_walker, committed_walker, gent_modulus_pa,
-    hertz_stiffness, plan_fits,
+    GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness, plan_fits,
 };
-pub use summary::{
-    BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, committed_plan, embedded_plan, summary_json,
-};
+pub use summary::{BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, embedded_plan, summary_json};
 pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_full, tune, tune_on};
 pub use walk::{SensorNoise, run_balanced, run_balanced_with};

@@ -111,52 +111,27 @@ pub fn balanced_walker(
     Walker::new(balanced_plant(robot, ground, slope_rad)?, params, settings)
 }
 
+impl Walker {
+    /// The same controller — parameters, settings and the tracked plan, if any — on another
+    /// robot, ground or slope (a robustness case, a swarm scenario).
+    pub fn on(
+        &self,
+        robot: &Robot,
+        ground: GroundChoice,
+        slope_rad: f64,
+    ) -> Result<Walker, SimError> {
+        let w = balanced_walker(robot, ground, slope_rad, self.params, self.settings)?;
+        match self.plan() {
+            Some(plan) => w.with_plan(plan.clone()),
+            None => Ok(w),
+        }
+    }
+}
+
 /// Whether `plan` is consistent for `walker`'s robot: its trunk force, recomputed on this
 /// robot's model, at most 1 N RMS (x, y) and 0.5 N·m (pitch). A plan made for another
 /// robot needs tens of newtons.
 pub fn plan_fits(walker: &Walker, plan: &crate::stride::StridePlan) -> bool {
     let c = plan.check(&walker.plant.model, &walker.plant.contact);
     c.base_residual_rms[0].max(c.base_residual_rms[1]) <= 1.0 && c.base_residual_rms[2] <= 0.5
-}
-
-/// The walker of the committed set (`fixtures/walk/balanced.json`) for `robot`: its
-/// parameters and, when the set tracks a planned stride, the embedded plan if it fits this
-/// robot ([`plan_fits`]) or else a plan made for it now ([`crate::stride::plan_stride`] with
-/// the default settings: about a minute on two cores). Returns the walker and a sentence
-/// saying where parameters and plan came from.
-pub fn committed_walker(
-    robot: &Robot,
-    ground: GroundChoice,
-    slope_rad: f64,
-    mut settings: BalanceSettings,
-) -> Result<(Walker, String), SimError> {
-    let (params, _) = crate::balance::summary::committed_params()?;
-    let mut source =
-        "fixtures/walk/balanced.json (embedded; tuned for the default robot)".to_string();
-    let plan = crate::balance::summary::committed_plan()?;
-    if let Some((_, share)) = &plan {
-        settings.planned_force_share = *share;
-    }
-    let walker = balanced_walker(robot, ground, slope_rad, params, settings)?;
-    let Some((plan, _)) = plan else {
-        return Ok((walker, source));
-    };
-    if plan_fits(&walker, &plan) {
-        source.push_str(", tracking fixtures/walk/stride_plan.json");
-        return Ok((walker.with_plan(plan)?, source));
-    }
-    let p = &walker.plant;
-    let (own, summary) = crate::stride::plan_stride(
-        &p.model,
-        &p.contact,
-        &p.target,
-        walker.settings.torque_limit_nm,
-        &crate::stride::PlanSettings::default(),
-        &mut |_, _, _| {},
-    )?;
-    source.push_str(&format!(
-        ", tracking a stride planned for this robot ({:.0} s)",
-        summary.wall_s
-    ));
-    Ok((walker.with_plan(own)?, source))
 }

@@ -58,6 +58,25 @@ pub fn shape_offsets(
     (q, qd, qdd)
 }
 
+/// `base` (q, q̇, q̈ of the six joints at clock `c`) plus the reshaping, for a stride of
+/// `period_s` with the left leg's stride starting at `left_phase`.
+pub fn add_shape(
+    base: ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]),
+    coef: &[f64; NSHAPE],
+    c: f64,
+    left_phase: f64,
+    period_s: f64,
+) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
+    let (mut q, mut qd, mut qdd) = base;
+    let (sq, sqd, sqdd) = shape_offsets(coef, c / period_s, left_phase, period_s);
+    for j in 0..NJOINT {
+        q[j] += sq[j];
+        qd[j] += sqd[j];
+        qdd[j] += sqdd[j];
+    }
+    (q, qd, qdd)
+}
+
 /// The joint targets at clock `c`: the human reference of `target` plus the reshaping.
 pub fn shaped_targets(
     target: &Target,
@@ -65,15 +84,13 @@ pub fn shaped_targets(
     c: f64,
 ) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
     let reference = target.reference();
-    let period = reference.stride_time_s();
-    let (mut q, mut qd, mut qdd) = target.joints(c);
-    let (sq, sqd, sqdd) = shape_offsets(coef, c / period, reference.left_phase(), period);
-    for j in 0..NJOINT {
-        q[j] += sq[j];
-        qd[j] += sqd[j];
-        qdd[j] += sqdd[j];
-    }
-    (q, qd, qdd)
+    add_shape(
+        target.joints(c),
+        coef,
+        c,
+        reference.left_phase(),
+        reference.stride_time_s(),
+    )
 }
 
 #[cfg(test)]

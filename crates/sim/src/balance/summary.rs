@@ -44,30 +44,6 @@ pub fn embedded_plan() -> Result<crate::stride::StridePlan, SimError> {
     crate::stride::StridePlan::from_file(&f)
 }
 
-/// What the committed set tracks: `Some((plan, planned_force_share))` when
-/// `fixtures/walk/balanced.json` names the embedded plan (`"plan": "stride_plan.json"`),
-/// `None` when it tracks the scaled human reference itself.
-pub fn committed_plan() -> Result<Option<(crate::stride::StridePlan, f64)>, SimError> {
-    let bad = |m: String| SimError::BadSetting {
-        field: "fixtures/walk/balanced.json".into(),
-        message: m,
-    };
-    let v: Value = serde_json::from_str(BALANCED_JSON).map_err(|e| bad(e.to_string()))?;
-    match v.get("plan").and_then(Value::as_str) {
-        None => Ok(None),
-        Some("stride_plan.json") => {
-            let share = v
-                .get("planned_force_share")
-                .and_then(Value::as_f64)
-                .unwrap_or(0.0);
-            Ok(Some((embedded_plan()?, share)))
-        }
-        Some(other) => Err(bad(format!(
-            "plan {other:?}: only the embedded \"stride_plan.json\" can be named here"
-        ))),
-    }
-}
-
 fn num(v: f64) -> Value {
     if v.is_finite() { json!(v) } else { Value::Null }
 }

@@ -9,7 +9,7 @@
 use biped_dyn::{NQ, center_of_mass, linear_momentum};
 
 use crate::balance::control::{TABLE_N, Walker};
-use crate::balance::shape::{shape_offsets, shaped_targets};
+use crate::balance::shape::{add_shape, shaped_targets};
 use crate::pd::NJOINT;
 use crate::stride::StridePlan;
 
@@ -82,17 +82,7 @@ impl Walker {
     ) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
         match &self.plan {
             None => shaped_targets(&self.plant.target, shape, c),
-            Some(plan) => {
-                let (mut q, mut qd, mut qdd) = plan.joints(c);
-                let period = plan.period_s;
-                let (sq, sqd, sqdd) = shape_offsets(shape, c / period, plan.left_phase, period);
-                for j in 0..NJOINT {
-                    q[j] += sq[j];
-                    qd[j] += sqd[j];
-                    qdd[j] += sqdd[j];
-                }
-                (q, qd, qdd)
-            }
+            Some(plan) => add_shape(plan.joints(c), shape, c, plan.left_phase, plan.period_s),
         }
     }
 }

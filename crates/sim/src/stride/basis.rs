@@ -83,6 +83,8 @@ mod tests {
             let (v, d, dd) = b.row(i);
             let direct = s.eval(i as f64 / b.samples as f64);
             let dot = |r: &[f64]| r.iter().zip(&y).map(|(a, c)| a * c).sum::<f64>();
+            // Two evaluations of one linear map: they differ by round-off, ≈ 1e-15 times the
+            // size of each derivative (values O(1), d/dφ O(K), d²/dφ² O(K²) with K = 12).
             approx::assert_abs_diff_eq!(dot(v), direct[0], epsilon = 1e-12);
             approx::assert_abs_diff_eq!(dot(d), direct[1], epsilon = 1e-9);
             approx::assert_abs_diff_eq!(dot(dd), direct[2], epsilon = 1e-6);

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 use crate::pd::NJOINT;
-use crate::stride::problem::{NF, StrideWork, eval_sample};
+use crate::stride::problem::{NF, SampleEval, StrideWork, eval_sample};
 
 /// The planned stride.
 #[derive(Debug, Clone, PartialEq)]
@@ -153,19 +153,22 @@ impl StridePlan {
         std::array::from_fn(|k| a[k] * (1.0 - u) + b[k] * u)
     }
 
+    /// Value and time derivatives of coordinate `c` at clock `t` (x as its deviation).
+    #[inline]
+    fn coordinate(&self, c: usize, t: f64) -> [f64; 3] {
+        let inv = 1.0 / self.period_s;
+        let [v, d, dd] = self.splines[c].eval(t * inv);
+        [v, d * inv, dd * inv * inv]
+    }
+
     /// q, q̇, q̈ of all nine coordinates at clock `t` (s; 0 = right heel strike).
     #[inline]
     pub fn state(&self, t: f64) -> ([f64; NQ], [f64; NQ], [f64; NQ]) {
-        let inv = 1.0 / self.period_s;
-        let phi = t * inv;
         let mut q = [0.0; NQ];
         let mut qd = [0.0; NQ];
         let mut qdd = [0.0; NQ];
         for c in 0..NQ {
-            let [v, d, dd] = self.splines[c].eval(phi);
-            q[c] = v;
-            qd[c] = d * inv;
-            qdd[c] = dd * inv * inv;
+            [q[c], qd[c], qdd[c]] = self.coordinate(c, t);
         }
         q[0] += self.speed_mps * t;
         qd[0] += self.speed_mps;
@@ -175,16 +178,11 @@ impl StridePlan {
     /// The six joints' q, q̇, q̈ at clock `t`.
     #[inline]
     pub fn joints(&self, t: f64) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
-        let inv = 1.0 / self.period_s;
-        let phi = t * inv;
         let mut q = [0.0; NJOINT];
         let mut qd = [0.0; NJOINT];
         let mut qdd = [0.0; NJOINT];
         for j in 0..NJOINT {
-            let [v, d, dd] = self.splines[3 + j].eval(phi);
-            q[j] = v;
-            qd[j] = d * inv;
-            qdd[j] = dd * inv * inv;
+            [q[j], qd[j], qdd[j]] = self.coordinate(3 + j, t);
         }
         (q, qd, qdd)
     }
@@ -192,24 +190,34 @@ impl StridePlan {
     /// Trunk pitch and its two derivatives at clock `t`.
     #[inline]
     pub fn pitch(&self, t: f64) -> [f64; 3] {
-        let inv = 1.0 / self.period_s;
-        let [v, d, dd] = self.splines[2].eval(t * inv);
-        [v, d * inv, dd * inv * inv]
+        self.coordinate(2, t)
     }
 
-    /// The net generalised force Q (trunk rows, then the six joint torques) at node `i`,
-    /// recomputed from the plan's splines and forces.
-    pub fn net_force_at(&self, model: &Model, contact: &ContactModel, i: usize) -> [f64; NQ] {
+    /// Each node's evaluation (net generalised force, sphere gaps and slips), recomputed from
+    /// the plan's splines and forces.
+    fn evaluations(&self, model: &Model, contact: &ContactModel) -> Vec<SampleEval> {
         let mut w = StrideWork::new(model);
-        let t = self.period_s * i as f64 / self.node_count() as f64;
-        let (q, qd, qdd) = self.state(t);
-        eval_sample(model, contact, &mut w, &q, &qd, &qdd, &self.forces[i]).q_net
+        let m = self.node_count();
+        (0..m)
+            .map(|i| {
+                let (q, qd, qdd) = self.state(self.period_s * i as f64 / m as f64);
+                eval_sample(model, contact, &mut w, &q, &qd, &qdd, &self.forces[i])
+            })
+            .collect()
+    }
+
+    /// The net generalised force Q (trunk rows, then the six joint torques) at every node.
+    pub fn net_forces(&self, model: &Model, contact: &ContactModel) -> Vec<[f64; NQ]> {
+        self.evaluations(model, contact)
+            .iter()
+            .map(|e| e.q_net)
+            .collect()
     }
 
     /// The plan's consistency at its nodes, from its own splines and forces.
     pub fn check(&self, model: &Model, contact: &ContactModel) -> PlanCheck {
-        let mut w = StrideWork::new(model);
-        let m = self.node_count();
+        let evals = self.evaluations(model, contact);
+        let m = evals.len();
         let mut sum = [0.0; 3];
         let mut c = PlanCheck {
             base_residual_rms: [0.0; 3],
@@ -221,11 +229,7 @@ impl StridePlan {
             min_normal_n: 0.0,
             max_friction_ratio: 0.0,
         };
-        for i in 0..m {
-            let t = self.period_s * i as f64 / m as f64;
-            let (q, qd, qdd) = self.state(t);
-            let f = &self.forces[i];
-            let e = eval_sample(model, contact, &mut w, &q, &qd, &qdd, f);
+        for (e, f) in evals.iter().zip(&self.forces) {
             for a in 0..3 {
                 sum[a] += e.q_net[a] * e.q_net[a];
                 c.base_residual_peak[a] = c.base_residual_peak[a].max(e.q_net[a].abs());

@@ -78,7 +78,7 @@ pub fn plan_stride(
         .flat_map(|i| p.initial_forces(&z, i, &mut w))
         .collect();
     let stages: Vec<StageReport> = solve_stride(&mut p, &mut z, &mut f, opts, progress)?;
-    let file = plan_file(&p, &z, &f, target);
+    let file = plan_file(&p, &z, &f);
     let plan = StridePlan::from_file(&file)?;
     let check = plan.check(model, contact);
     let mut dev = [0.0; NJOINT];
@@ -149,9 +149,9 @@ pub fn plan_stride(
 }
 
 /// The motion and forces of (z, f) at the problem's samples as a plan file.
-fn plan_file(p: &StrideProblem, z: &[f64], f: &[f64], target: &Target) -> PlanFile {
+fn plan_file(p: &StrideProblem, z: &[f64], f: &[f64]) -> PlanFile {
     let m = p.samples();
-    let speed = target.reference().speed_mps();
+    let speed = p.target.reference().speed_mps();
     let mut nodes = vec![vec![0.0; m]; NQ];
     let mut forces_n = Vec::with_capacity(m);
     for i in 0..m {
@@ -167,7 +167,7 @@ fn plan_file(p: &StrideProblem, z: &[f64], f: &[f64], target: &Target) -> PlanFi
     PlanFile {
         period_s: p.period_s,
         speed_mps: speed,
-        left_phase: target.reference().left_phase(),
+        left_phase: p.target.reference().left_phase(),
         nodes,
         forces_n,
     }

@@ -60,6 +60,24 @@ pub struct StageReport {
 
 type Mat8 = SMatrix<f64, NF, NF>;
 type Vec8 = SVector<f64, NF>;
+/// One sample's share of the normal equations: B_i = Jz_iᵀ Jf_i, C_i = Jf_iᵀ Jf_i,
+/// g_f,i = Jf_iᵀ r_i.
+type Block = (DMatrix<f64>, Mat8, Vec8);
+
+/// [`Block`] of sample `i` from the motion Jacobian `jzm` (all rows), the force Jacobian
+/// rows `jf` (row-major, NR × NF per sample) and the residuals `rv`.
+fn sample_block(jzm: &DMatrix<f64>, jf: &[f64], rv: &DVector<f64>, i: usize) -> Block {
+    let jzi = jzm.rows(i * NR, NR);
+    let jfi = DMatrix::from_row_slice(NR, NF, &jf[i * NR * NF..(i + 1) * NR * NF]);
+    let ri = rv.rows(i * NR, NR);
+    let c = jfi.tr_mul(&jfi);
+    let g = jfi.tr_mul(&ri);
+    (
+        jzi.tr_mul(&jfi),
+        Mat8::from_iterator(c.iter().copied()),
+        Vec8::from_iterator(g.iter().copied()),
+    )
+}
 
 /// ½‖r‖² at (z, f), samples in order on one worker; +∞ if anything is not finite.
 pub fn cost_at(p: &StrideProblem, z: &[f64], f: &[f64], r: &mut [f64]) -> f64 {
@@ -142,21 +160,9 @@ pub fn solve_stride(
             let hzz = jzm.tr_mul(&jzm);
             let gz = jzm.tr_mul(&rv);
             // Per sample: B_i = Jz_iᵀ Jf_i, C_i = Jf_iᵀ Jf_i, g_f,i = Jf_iᵀ r_i.
-            let blocks: Vec<(DMatrix<f64>, Mat8, Vec8)> = (0..m)
+            let blocks: Vec<Block> = (0..m)
                 .into_par_iter()
-                .map(|i| {
-                    let jzi = jzm.rows(i * NR, NR);
-                    let jfi = DMatrix::from_row_slice(NR, NF, &jf[i * NR * NF..(i + 1) * NR * NF]);
-                    let ri = rv.rows(i * NR, NR);
-                    let b = jzi.tr_mul(&jfi);
-                    let c = jfi.tr_mul(&jfi);
-                    let g = jfi.tr_mul(&ri);
-                    (
-                        b,
-                        Mat8::from_iterator(c.iter().copied()),
-                        Vec8::from_iterator(g.iter().copied()),
-                    )
-                })
+                .map(|i| sample_block(&jzm, &jf, &rv, i))
                 .collect();
             let mut accepted = false;
             for _ in 0..14 {
@@ -200,7 +206,7 @@ pub fn solve_stride(
 fn trial_step(
     hzz: &DMatrix<f64>,
     gz: &DVector<f64>,
-    blocks: &[(DMatrix<f64>, Mat8, Vec8)],
+    blocks: &[Block],
     lambda: f64,
     ridge: f64,
     n: usize,
@@ -222,18 +228,17 @@ fn trial_step(
         let ch = cd.cholesky()?;
         let cinv_g = ch.solve(g);
         rhs += b * DVector::from_column_slice(cinv_g.as_slice());
-        // B_i L⁻ᵀ: solve L Xᵀ = B_iᵀ.
+        // Row r of B_i L⁻ᵀ: solve L v = (row r of B_i)ᵀ.
         let l = ch.l();
-        let bt = b.transpose();
-        let mut xt = DMatrix::<f64>::zeros(NF, n);
-        for col in 0..n {
-            let mut v = Vec8::from_iterator(bt.column(col).iter().copied());
+        for r in 0..n {
+            let mut v = Vec8::from_iterator(b.row(r).iter().copied());
             if !l.solve_lower_triangular_mut(&mut v) {
                 return None;
             }
-            xt.set_column(col, &v);
+            for k in 0..NF {
+                wmat[(r, i * NF + k)] = v[k];
+            }
         }
-        wmat.columns_mut(i * NF, NF).copy_from(&xt.transpose());
         chols.push(ch);
     }
     s -= &wmat * wmat.transpose();
@@ -308,20 +313,7 @@ mod tests {
         let rv = DVector::from_column_slice(&r);
         let dense = lhs.cholesky().expect("pd").solve(&(-j.tr_mul(&rv)));
         let jzm = DMatrix::from_row_slice(rows, n, &jz);
-        let blocks: Vec<(DMatrix<f64>, Mat8, Vec8)> = (0..m)
-            .map(|i| {
-                let jzi = jzm.rows(i * NR, NR);
-                let jfi = DMatrix::from_row_slice(NR, NF, &jf[i * NR * NF..(i + 1) * NR * NF]);
-                let ri = rv.rows(i * NR, NR);
-                let c = jfi.tr_mul(&jfi);
-                let g = jfi.tr_mul(&ri);
-                (
-                    jzi.tr_mul(&jfi),
-                    Mat8::from_iterator(c.iter().copied()),
-                    Vec8::from_iterator(g.iter().copied()),
-                )
-            })
-            .collect();
+        let blocks: Vec<Block> = (0..m).map(|i| sample_block(&jzm, &jf, &rv, i)).collect();
         let (dz, df) = trial_step(
             &jzm.tr_mul(&jzm),
             &jzm.tr_mul(&rv),
