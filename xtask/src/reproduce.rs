@@ -29,7 +29,7 @@ pub fn run(args: &Args) -> Result<()> {
     let mut rep = Report::new(&args.out, args.quick)?;
     crate::sizing::set_reproduce_motion(args.motion.clone());
     type Scenario = fn(&mut Report) -> Result<()>;
-    let scenarios: [(&str, Scenario); 10] = [
+    let scenarios: [(&str, Scenario); 11] = [
         ("FK example", crate::fk::reproduce),
         ("workspace", crate::workspace::reproduce),
         ("gait", crate::gait::reproduce),
@@ -39,6 +39,7 @@ pub fn run(args: &Args) -> Result<()> {
         ("walking", crate::walk::reproduce),
         ("free walking", crate::walk_balanced_report::reproduce),
         ("consistent stride", crate::walk_plan_report::reproduce),
+        ("whole-body QP", crate::walk_plan_report::reproduce_qp),
         ("sweep", crate::sweep_out::reproduce),
     ];
     let pb = cli::progress(scenarios.len() as u64, "reproduce");

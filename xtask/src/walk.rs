@@ -130,6 +130,12 @@ pub struct Args {
     /// the gains and the balance parameters; e.g. when tracking a planned stride).
     #[arg(long)]
     pub tune_keep_shape: bool,
+    /// Balanced mode: allocate the torques by the whole-body QP (the loaded spheres' forces
+    /// chosen with the torques, the base rows exact, torque bounds and friction cones as
+    /// constraints) instead of computed torque with the measured force (default: the
+    /// parameters' own choice).
+    #[arg(long)]
+    pub whole_body_qp: bool,
 }
 
 impl Args {
@@ -165,6 +171,7 @@ impl Args {
             tune_particles: 32,
             tune_iterations: 30,
             tune_keep_shape: false,
+            whole_body_qp: false,
         }
     }
 }

@@ -261,6 +261,7 @@ pub fn run(args: &Args) -> Result<()> {
                 params: w.params,
                 plan: w.plan().map(|_| "stride_plan.json".to_string()),
                 planned_force_share: w.settings.planned_force_share,
+                whole_body_qp: w.settings.whole_body_qp,
             };
             cli::write_text(
                 &dir.join("balanced.json"),

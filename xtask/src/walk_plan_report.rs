@@ -1,7 +1,8 @@
 //! The consistent stride and the walk that tracks it in `cargo xtask reproduce` (issue 10):
 //! the plan of the default robot (planned afresh in the full run, the committed one checked
-//! in `--quick`) against the issue's collocation numbers, and the second committed set
-//! (`fixtures/walk/balanced_planned.json`) walking on it.
+//! in `--quick`) against the issue's collocation numbers, and the second and third committed
+//! sets (`fixtures/walk/balanced_planned.json`, computed torque with half the planned
+//! forces; `fixtures/walk/balanced_qp.json`, the whole-body QP) walking on it.
 
 use anyhow::Result;
 use biped_sim::balance::Walker;
@@ -134,27 +135,75 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         "The planned stride: joint angles against the human mean ± SD, joint torques, sphere forces",
         "stride_plan",
     );
-    planned_walk(rep)
+    committed_walk(rep, &PLANNED_WALK)
 }
 
 /// `fixtures/walk/balanced_planned.json`: the second committed set, tracking the plan.
 pub const PLANNED_SET: &str = "walk/balanced_planned.json";
 
-/// `reproduce`: the free walk of the second committed set, which tracks the committed
-/// plan (10 s with its figures; in the full run also 60 s and the push test).
-fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
+/// A committed set that `reproduce` walks in a section of its own.
+pub struct CommittedWalk {
+    /// Fixture path (under `fixtures/`).
+    pub set: &'static str,
+    /// Row label prefix ("planned set").
+    pub label: &'static str,
+    /// Section title.
+    pub title: &'static str,
+    /// Section text.
+    pub text: &'static str,
+    /// Output file prefix and summary key ("walk_planned").
+    pub prefix: &'static str,
+}
+
+/// The second committed set, tracking the plan by computed torque.
+pub const PLANNED_WALK: CommittedWalk = CommittedWalk {
+    set: PLANNED_SET,
+    label: "planned set",
+    title: "Free walking (issue 10): tracking the consistent stride",
+    text: "The second committed set (fixtures/walk/balanced_planned.json): the same controller \
+         tracking the planned stride instead of the human one, with half of the contact force \
+         in its computed torque taken from the plan (the plan's push-off in double support); \
+         tuned by the swarm in two stages. It walks with the human stride timing; the default \
+         set (section above) is the more robust one. docs/walking.md item 17.",
+    prefix: "walk_planned",
+};
+
+/// `fixtures/walk/balanced_qp.json`: the third committed set, tracking the plan with the
+/// whole-body QP.
+pub const QP_WALK: CommittedWalk = CommittedWalk {
+    set: "walk/balanced_qp.json",
+    label: "QP set",
+    title: "Free walking (issue 10): the whole-body QP on the consistent stride",
+    text: "The third committed set (fixtures/walk/balanced_qp.json): the planned stride \
+         tracked by a whole-body QP at 1 kHz that chooses the joint torques and the forces of \
+         the loaded spheres together (base rows exact, torque bounds and friction cones as \
+         constraints, the loaded spheres held on the ground, the stance foot landed flat in \
+         mid-stance), so that the push-off in double support is the controller's decision \
+         rather than a 50/50 blend of planned and measured forces. Tuned by the swarm. \
+         docs/walking.md item 18.",
+    prefix: "walk_qp",
+};
+
+/// `reproduce`: the third committed set (whole-body QP).
+pub fn reproduce_qp(rep: &mut crate::report::Report) -> Result<()> {
+    committed_walk(rep, &QP_WALK)
+}
+
+/// `reproduce`: the free walk of a committed set (10 s with its figures; in the full run
+/// also 60 s and the push test).
+pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Result<()> {
     use crate::walk_balanced::{simulate, summary, write_outputs};
     let quick = rep.quick;
     let claim_s = rep.number("sim.duration_s")?.f64()?;
     let mut a =
         crate::walk::Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
-    a.params = Some(cli::fixture(PLANNED_SET));
+    a.params = Some(cli::fixture(cw.set));
     a.record_every = 50;
     a.push_test = !quick;
     let main = simulate(&a, true)?;
-    write_outputs(&main, &rep.out.clone(), "walk_planned")?;
+    write_outputs(&main, &rep.out.clone(), cw.prefix)?;
     let sm = summary(&main);
-    rep.summary("walk_planned", sm.clone());
+    rep.summary(cw.prefix, sm.clone());
     let long = if quick {
         None
     } else {
@@ -163,32 +212,27 @@ fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
         b.push_test = false;
         b.record_every = 1000;
         let r = simulate(&b, false)?;
-        rep.summary("walk_planned_60s", summary(&r));
+        rep.summary(&format!("{}_60s", cw.prefix), summary(&r));
         Some(r)
     };
     let f = |k: &str| number_cell(&sm, k);
-    let s = rep.section("Free walking (issue 10): tracking the consistent stride");
-    s.text(
-        "The second committed set (fixtures/walk/balanced_planned.json): the same controller \
-         tracking the planned stride instead of the human one, with half of the contact force \
-         in its computed torque taken from the plan (the plan's push-off in double support); \
-         tuned by the swarm in two stages. It walks with the human stride timing; the default \
-         set (section above) is the more robust one. docs/walking.md item 17.",
-    );
+    let l = cw.label;
+    let s = rep.section(cw.title);
+    s.text(cw.text);
     s.row(
-        "planned set: walk",
+        format!("{l}: walk"),
         format!("{claim_s} s"),
         verdict(&main),
         "free robot, residual zero",
     );
     s.row(
-        "planned set: mean speed (m/s)",
+        format!("{l}: mean speed (m/s)"),
         "0.786",
         f("mean_speed_mps"),
         "after 2 s",
     );
     s.row(
-        "planned set: stride time / length",
+        format!("{l}: stride time / length"),
         format!(
             "{} s / {} m",
             f("reference_stride_time_s"),
@@ -198,25 +242,30 @@ fn planned_walk(rep: &mut crate::report::Report) -> Result<()> {
         "same-foot heel strikes after 2 s",
     );
     s.row(
-        "planned set: RMS error vs the human, hip/knee/ankle R | L (deg)",
+        format!("{l}: RMS error vs the human, hip/knee/ankle R | L (deg)"),
         "≤ 5 (issue 10's aim)",
         rms_cell(&sm),
         "against the human reference, not the plan",
     );
     if let Some(p) = &main.push {
         s.row(
-            "planned set: largest survived push forward / backward (N·s)",
+            format!("{l}: largest survived push forward / backward (N·s)"),
             "≥ 50 (aim)",
             format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
             "0.1 s at mid-stance",
         );
     }
-    if let Some(l) = &long {
-        s.row("planned set: 60 s walk", "—", verdict(l), "same parameters");
+    if let Some(r) = &long {
+        s.row(
+            format!("{l}: 60 s walk"),
+            "—",
+            verdict(r),
+            "same parameters",
+        );
     }
     s.figure(
-        "planned set: joint angles over the gait cycle against the human mean ± SD",
-        "walk_planned_cycle",
+        format!("{l}: joint angles over the gait cycle against the human mean ± SD"),
+        &format!("{}_cycle", cw.prefix),
     );
     Ok(())
 }

@@ -33,6 +33,9 @@ pub struct TunedFile {
     /// With a plan: the share of the planned sphere forces in the computed torque.
     #[serde(default)]
     pub planned_force_share: f64,
+    /// The whole-body QP's settings, if the parameters were tuned with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub whole_body_qp: Option<biped_sim::balance::WbcSettings>,
 }
 
 /// Reads a tuned-parameter file.
@@ -99,9 +102,11 @@ pub fn setup(args: &Args) -> Result<Setup> {
     }
     settings.validate().map_err(bad)?;
     // The parameters, and the planned stride they track (if any).
+    let mut wbc = None;
     let (params, source, tracked) = match &args.params {
         Some(p) => {
             let f = read_tuned(p)?;
+            wbc = f.whole_body_qp;
             let plan = match &f.plan {
                 Some(rel) => {
                     let path = p.parent().unwrap_or(Path::new(".")).join(rel);
@@ -122,6 +127,10 @@ pub fn setup(args: &Args) -> Result<Setup> {
         None => tracked.as_ref().map(|t| t.1).unwrap_or(0.0),
     };
     settings.planned_force_share = share;
+    if args.whole_body_qp && wbc.is_none() {
+        wbc = Some(biped_sim::balance::WbcSettings::default());
+    }
+    settings.whole_body_qp = wbc;
     settings.validate().map_err(bad)?;
     let ground = ground_of(&args.ground)?;
     let mut walker = balanced_walker(

@@ -239,6 +239,73 @@ fn the_planned_set_replays_with_its_plan_and_human_stride_timing() {
     // fixtures/walk/balanced_planned.json names its plan (stride_plan.json beside it): the
     // walk tracks it, and its stride time is the human's within 10 % (issue 10's aim; the
     // committed run measured 1.227 s against 1.226 s over 10 s).
+    let v = walk_6s("fixtures/walk/balanced_planned.json");
+    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
+    assert_eq!(v["tracks"], "planned stride (biped_sim::stride)");
+    assert_eq!(v["planned_force_share"], 0.5);
+    assert_human_stride_time(&v);
+}
+
+#[test]
+fn whole_body_qp_settings_in_a_params_file_are_checked() {
+    // A tuned-parameter file carrying whole-body QP settings: a friction coefficient below
+    // zero and a misspelt field are each refused with one line naming the field.
+    let dir = std::env::temp_dir().join(format!("biped-wbc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let text = std::fs::read_to_string("../fixtures/walk/balanced.json")
+        .or_else(|_| std::fs::read_to_string("fixtures/walk/balanced.json"))
+        .expect("fixture");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let mut wbc = serde_json::json!({
+        "w_joint": 1.0, "w_pitch": 10.0, "w_contact": 1000.0, "w_landing": 1000.0,
+        "landing_kp": 2500.0, "landing_kd": 100.0, "engage_n": 50.0, "w_com": 10.0,
+        "com_kp": 10.0, "com_kd": 5.0, "w_force": 1e-4, "friction": -1.0,
+        "flat_from": 0.05, "flat_to": 0.4, "every_steps": 1
+    });
+    // Writes `v` with these QP settings and expects one line naming `needle`.
+    let refused = |v: &mut serde_json::Value, wbc: &serde_json::Value, name: &str, needle: &str| {
+        v["whole_body_qp"] = wbc.clone();
+        let path = dir.join(name);
+        std::fs::write(&path, v.to_string()).expect("write");
+        let p = path.display().to_string();
+        assert_bad(
+            &[
+                "walk",
+                "--mode",
+                "balanced",
+                "--seconds",
+                "1",
+                "--params",
+                &p,
+            ],
+            needle,
+        );
+    };
+    refused(&mut v, &wbc, "bad_friction.json", "wbc.friction");
+    wbc["friction"] = 0.7.into();
+    wbc["frction"] = 0.7.into();
+    refused(&mut v, &wbc, "typo.json", "frction");
+}
+
+#[test]
+fn the_qp_set_walks_with_the_human_stride_and_no_fallback() {
+    // fixtures/walk/balanced_qp.json carries the whole-body QP's settings: the walk uses the
+    // QP (no step falls back to computed torque), plans within ±100 N·m, and its stride
+    // time is the human's within 10 % (issue 10's aim; the committed run: 1.205 s against
+    // 1.226 s over 10 s).
+    let v = walk_6s("fixtures/walk/balanced_qp.json");
+    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
+    assert_eq!(v["allocation"], "whole-body QP (biped_sim::balance::wbc)");
+    assert_eq!(v["fallback_steps"], 0);
+    assert_eq!(v["whole_body_qp"]["every_steps"], 10);
+    for (j, f) in v["commanded_over_limit_fraction"].as_object().expect("map") {
+        assert_eq!(f.as_f64(), Some(0.0), "{j}");
+    }
+    assert_human_stride_time(&v);
+}
+
+/// A 6 s balanced walk of a committed set, its JSON summary.
+fn walk_6s(params: &str) -> serde_json::Value {
     let (code, out, err) = xtask(&[
         "walk",
         "--mode",
@@ -246,14 +313,15 @@ fn the_planned_set_replays_with_its_plan_and_human_stride_timing() {
         "--seconds",
         "6",
         "--params",
-        "fixtures/walk/balanced_planned.json",
+        params,
         "--json",
     ]);
     assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
-    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
-    assert_eq!(v["tracks"], "planned stride (biped_sim::stride)");
-    assert_eq!(v["planned_force_share"], 0.5);
+    serde_json::from_str(&out).expect("json")
+}
+
+/// The stride time within 10 % of the human's (issue 10's aim).
+fn assert_human_stride_time(v: &serde_json::Value) {
     let st = v["stride_time_s"].as_f64().expect("stride");
     let reference = v["reference_stride_time_s"].as_f64().expect("reference");
     assert!(

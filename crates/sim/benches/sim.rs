@@ -79,6 +79,25 @@ fn snapshot(c: &mut Criterion) {
 
 /// Issue 10: the 10 s balanced free walk with the committed parameters on one core, and
 /// one tuning iteration's rollouts (8 particles × 2 snapshots × 1 s) on 1 and 2 threads.
+/// A committed set under `fixtures/walk/` that tracks the committed plan, with its share of
+/// planned forces and its whole-body QP settings (if any).
+fn plan_walker(robot: &biped_model::Robot, file: &str) -> biped_sim::balance::Walker {
+    use biped_sim::balance::{BalanceParams, BalanceSettings, GroundChoice, balanced_walker};
+    let path = format!("{}/../../fixtures/walk/{file}", env!("CARGO_MANIFEST_DIR"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("json");
+    let params: BalanceParams = serde_json::from_value(v["params"].clone()).expect("params");
+    let settings = BalanceSettings {
+        planned_force_share: v["planned_force_share"].as_f64().unwrap_or(0.0),
+        whole_body_qp: serde_json::from_value(v["whole_body_qp"].clone()).expect("wbc"),
+        ..BalanceSettings::default()
+    };
+    balanced_walker(robot, GroundChoice::RubberSole, 0.0, params, settings)
+        .expect("walker")
+        .with_plan(biped_sim::balance::embedded_plan().expect("plan"))
+        .expect("plan")
+}
+
 fn balanced(c: &mut Criterion) {
     use biped_sim::balance::{
         BalanceParams, BalanceSettings, GroundChoice, Quiet, RunOptions, balanced_walker,
@@ -109,29 +128,22 @@ fn balanced(c: &mut Criterion) {
             one.install(|| black_box(run_balanced(&w, &s0, &RunOptions::plain(10.0), &mut Quiet)))
         })
     });
-    // The second committed set, tracking the committed plan with half the planned forces.
-    let planned_path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/walk/balanced_planned.json"
-    );
-    let pv: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(planned_path).expect("fixture"))
-            .expect("json");
-    let pparams: BalanceParams = serde_json::from_value(pv["params"].clone()).expect("params");
-    let settings = BalanceSettings {
-        planned_force_share: pv["planned_force_share"].as_f64().expect("share"),
-        ..BalanceSettings::default()
-    };
-    let wp = balanced_walker(&robot, GroundChoice::RubberSole, 0.0, pparams, settings)
-        .expect("walker")
-        .with_plan(biped_sim::balance::embedded_plan().expect("plan"))
-        .expect("plan");
-    let sp = wp.initial_state(0.2);
-    group.bench_function("walk_10s_planned_1t", |b| {
-        b.iter(|| {
-            one.install(|| black_box(run_balanced(&wp, &sp, &RunOptions::plain(10.0), &mut Quiet)))
-        })
-    });
+    // The second and third committed sets, both tracking the committed plan: computed
+    // torque with half the planned forces, and the whole-body QP at 1 kHz.
+    for (name, file) in [
+        ("walk_10s_planned_1t", "balanced_planned.json"),
+        ("walk_10s_qp_1t", "balanced_qp.json"),
+    ] {
+        let wp = plan_walker(&robot, file);
+        let sp = wp.initial_state(0.2);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                one.install(|| {
+                    black_box(run_balanced(&wp, &sp, &RunOptions::plain(10.0), &mut Quiet))
+                })
+            })
+        });
+    }
     let jobs: Vec<usize> = (0..16).collect();
     for threads in [1, 2] {
         let p = pool(threads);

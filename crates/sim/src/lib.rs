@@ -36,6 +36,7 @@ pub mod loss;
 mod online;
 pub mod pd;
 mod plant;
+pub mod qp;
 mod record;
 mod schedule;
 mod snapshot;

@@ -17,7 +17,11 @@
 //!   deviations of the COM position from the stance ankle, d, and COM velocity, v.
 //! - **Desired accelerations** a = q̈_ref + kp e + kd ė for five joints and the trunk pitch;
 //!   the stance hip and x_UB, y_UB are free; [`allocate_torques`] gives the six torques that
-//!   realise them with the measured contact force, within the motor limits.
+//!   realise them with the measured contact force, within the motor limits — or, with
+//!   `BalanceSettings::whole_body_qp`, the QP of [`crate::balance::wbc`] gives torques and
+//!   the loaded spheres' forces together (the stance hip then tracked as well), solved every
+//!   `every_steps` steps with the torques held in between.
+//! - **Clock**: advanced and re-phased at heel strikes (`balance/clock.rs`).
 //!
 //! The only forces on the robot are gravity, the four contact spheres and the six joint
 //! torques (plus a push, in the push test): no residual actuator exists in this mode.
@@ -27,9 +31,12 @@ use biped_dyn::{Body, NQ, State, add_point_force, center_of_mass, linear_momentu
 
 use crate::balance::alloc::{AllocInput, AllocOutput, allocate_torques};
 use crate::balance::params::{BalanceParams, BalanceSettings};
+use crate::balance::wbc::{WbcTask, wbc_torques};
+use crate::balance::wbc_sets::{GaitPhase, contact_sets};
 use crate::fall::joint_rate_runaway;
 use crate::pd::NJOINT;
 use crate::plant::{Divergence, Plant, Workspace};
+use crate::qp::DenseQp;
 use crate::stride::StridePlan;
 
 /// Samples per stride of the reference COM tables.
@@ -76,6 +83,8 @@ pub struct WalkerState {
     pub waited_s: f64,
     /// Steps taken.
     pub steps: u64,
+    /// The whole-body QP's last allocation, held between its solves.
+    pub held: Option<AllocOutput>,
 }
 
 /// Disturbances of one step (push on the trunk COM, sensor noise on the joint angles).
@@ -104,6 +113,9 @@ pub struct BalanceStep {
     pub placement_rad: f64,
     /// Whether a heel strike switched the stance leg in this step (which leg struck).
     pub strike: Option<usize>,
+    /// With the whole-body QP: the constrained spheres (bit s) and the forces (f_n, f_t per
+    /// sphere, N) it planned (rigid formulation; zero otherwise).
+    pub wbc: (u8, [f64; 8]),
 }
 
 fn lerp_periodic(tab: &[f64; TABLE_N], phase: f64) -> f64 {
@@ -163,49 +175,6 @@ impl Walker {
         self.plant.target.reference().left_phase()
     }
 
-    /// The start: on the reference at phase `phase0` of a right stance (0 < φ < φ_L), with
-    /// the reference rates, the feet at touch height.
-    pub fn initial_state(&self, phase0: f64) -> WalkerState {
-        let period = self.stride_time_s();
-        let c = phase0 * period;
-        let (mut q, qd) = self.tracked_state(c);
-        // Start pressed into the ground by the static penetration of one foot (two spheres)
-        // under the robot's weight, so that it does not drop at t = 0.
-        let m = &self.plant.model;
-        q[1] -= biped_contact::static_penetration(
-            &self.plant.contact.params,
-            0.5 * m.total_mass_kg * m.gravity_mps2,
-        );
-        let stance = if phase0.rem_euclid(1.0) < self.left_phase() {
-            0
-        } else {
-            1
-        };
-        WalkerState {
-            dyn_state: State { t: 0.0, q, qd },
-            clock_s: c,
-            stance,
-            last_strike_s: -(phase0.rem_euclid(1.0)
-                - if stance == 0 { 0.0 } else { self.left_phase() })
-                * period,
-            offset: [0.0; NJOINT + 1],
-            strikes: 0,
-            waited_s: 0.0,
-            steps: 0,
-        }
-    }
-
-    /// Reference pitch (rad) and its two derivatives at clock `c`.
-    fn pitch_ref(&self, c: f64) -> [f64; 3] {
-        if let Some(plan) = &self.plan {
-            return plan.pitch(c);
-        }
-        match self.plant.target.reference().pelvis(c) {
-            Some((p, pd, pdd)) => [p[2], pd[2], pdd[2]],
-            None => [0.0; 3],
-        }
-    }
-
     /// One step of the free robot; on divergence the state is left unchanged.
     pub fn step(
         &self,
@@ -225,7 +194,6 @@ impl Walker {
         ext: &External,
     ) -> Result<BalanceStep, Divergence> {
         let plant = &self.plant;
-        let h = plant.dt();
         let set = &self.settings;
         let period = self.stride_time_s();
         let phi_l = self.left_phase();
@@ -264,6 +232,25 @@ impl Walker {
         let com_local = self.trunk_com_local;
         let mut placement = 0.0;
         let mut alloc = AllocOutput::default();
+        let mut qp = DenseQp::default();
+        // Between two solves of the whole-body QP its torques are held.
+        let held = set.whole_body_qp.and_then(|w| {
+            s.held
+                .filter(|_| !s.steps.is_multiple_of(u64::from(w.every_steps)))
+        });
+        let mut wbc_info = (0u8, [0.0; 8]);
+        // The trailing foot is loaded in the reference until its toe-off.
+        let gait = GaitPhase {
+            stance,
+            stance_phase: (phase - if stance == 0 { 0.0 } else { phi_l }).rem_euclid(1.0),
+            trailing_loaded: swing_phase < set.toe_off_phase,
+        };
+        let a_com_ref = {
+            let dp = 1.0 / TABLE_N as f64;
+            (lerp_periodic(&self.table.v_ref, phase + dp)
+                - lerp_periodic(&self.table.v_ref, phase - dp))
+                / (2.0 * dp * period)
+        };
         let mut force = |m: &biped_dyn::Model,
                          d: &biped_dyn::Data,
                          _t: f64,
@@ -304,7 +291,11 @@ impl Walker {
                     let a_world = pddr + qddr[j] + p.kp[j] * e + p.kd[j] * ed;
                     acc[3 + j] = a_world - a_pitch;
                 } else if j % 3 == 0 && leg == stance {
-                    // Free: the stance hip holds the trunk.
+                    // Free: the stance hip holds the trunk (computed torque); tracked too by
+                    // the whole-body QP, which weighs it against the trunk pitch.
+                    if set.whole_body_qp.is_some() {
+                        acc[3 + j] = qddr[j] + p.kp[j] * (qr[j] - qm) + p.kd[j] * (qdr[j] - qdm);
+                    }
                 } else if j % 3 == 2 && leg == stance {
                     // Stance ankle, its target moved by the foot's world-angle error.
                     let b = 3 * stance;
@@ -323,14 +314,40 @@ impl Walker {
             for i in 0..NQ {
                 hh[i] = d.cqd[i] + d.g[i];
             }
-            alloc = allocate_torques(&AllocInput {
-                d: &d.d,
-                h: hh,
-                q_contact,
-                acc,
-                limit,
-                stance_hip: 3 * stance,
+            let wbc_alloc = set.whole_body_qp.as_ref().and_then(|wset| {
+                if let Some(h) = held {
+                    return Some(h);
+                }
+                let f_ref = plan.map_or([0.0; 8], |pl| pl.forces(c));
+                let (engaged, landing) = contact_sets(wset, cdata, &f_ref, &gait);
+                let task = WbcTask {
+                    acc,
+                    com_acc_x: a_com_ref - wset.com_kp * dev_d - wset.com_kd * dev_v,
+                    engaged,
+                    landing,
+                    f_ref,
+                    limit,
+                };
+                let o = wbc_torques(wset, m, contact, (d, cdata), &task, &mut qp).ok()?;
+                wbc_info = (engaged, o.force);
+                Some(o.alloc)
             });
+            alloc = match wbc_alloc {
+                Some(a) => a,
+                None => {
+                    let mut a = allocate_torques(&AllocInput {
+                        d: &d.d,
+                        h: hh,
+                        q_contact,
+                        acc,
+                        limit,
+                        stance_hip: 3 * stance,
+                    });
+                    // A failed QP falls back to computed torque (flagged).
+                    a.singular |= set.whole_body_qp.is_some();
+                    a
+                }
+            };
             for j in 0..NJOINT {
                 out[3 + j] += alloc.tau[j];
             }
@@ -354,46 +371,13 @@ impl Walker {
         }
         info.alloc = alloc;
         info.placement_rad = placement;
-        // Heel strike of the swing foot (contact evaluated at the step's start).
-        let load = ws.contact.feet[swing].normal_n;
-        let since = t - s.last_strike_s;
-        let decay = (-h / tau_b).exp();
-        // The clock waits at the swing foot's reference heel strike for its contact.
-        let swing_off = if swing == 0 { 0.0 } else { phi_l };
-        let leg_phase = |clk: f64| (clk / period - swing_off).rem_euclid(1.0);
-        let mut clock = c + h;
-        if leg_phase(clock) < leg_phase(c) && s.waited_s < set.max_wait_s {
-            clock = c;
-            s.waited_s += h;
+        info.wbc = wbc_info;
+        if set.whole_body_qp.is_some() {
+            s.held = Some(alloc);
         }
-        for v in s.offset.iter_mut() {
-            *v *= decay;
-        }
-        if load > set.strike_load_n
-            && since > set.min_step_fraction * period
-            && (swing_phase >= set.strike_window_phase || s.waited_s > 0.0)
-        {
-            // Re-phase: the clock jumps to the strike's phase; the offset keeps the targets
-            // continuous and decays.
-            let target = if swing == 0 { 0.0 } else { phi_l * period };
-            let now = clock.rem_euclid(period);
-            let mut err = (target - now).rem_euclid(period);
-            if err > 0.5 * period {
-                err -= period;
-            }
-            let new_clock = clock + err;
-            let (q_old, _, _) = self.targets(&p.shape, clock);
-            let (q_new, _, _) = self.targets(&p.shape, new_clock);
-            for j in 0..NJOINT {
-                s.offset[j] += q_old[j] - q_new[j];
-            }
-            s.offset[NJOINT] += self.pitch_ref(clock)[0] - self.pitch_ref(new_clock)[0];
-            clock = new_clock;
-            s.stance = swing;
-            s.last_strike_s = t;
-            s.strikes += 1;
-            s.waited_s = 0.0;
-            info.strike = Some(swing);
+        let clock = self.advance_clock(p, s, ws.contact.feet[swing].normal_n, t, swing_phase);
+        if s.stance != stance {
+            info.strike = Some(s.stance);
         }
         s.clock_s = clock;
         s.dyn_state = next;

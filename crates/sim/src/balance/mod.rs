@@ -6,6 +6,8 @@
 //! forces ([`alloc`], within the motor limits), holds the trunk in the world frame through
 //! the stance hip and places the swing foot by SIMBICON's feedback law; the human targets
 //! are reshaped by a tuned periodic offset ([`shape`]) to a stride this robot can follow.
+//! Or the torques and the loaded spheres' forces are chosen together by the whole-body QP
+//! ([`wbc`], spheres chosen by [`wbc_sets`], solver [`crate::qp`]), at 1 kHz.
 //! Its thirty parameters ([`params`]) are tuned by the project's swarm from snapshots
 //! ([`tune`]).
 
@@ -13,6 +15,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod alloc;
+mod clock;
 pub mod control;
 pub mod params;
 pub mod push;
@@ -24,6 +27,8 @@ pub mod summary;
 pub mod tracked;
 pub mod tune;
 pub mod walk;
+pub mod wbc;
+pub mod wbc_sets;
 
 pub use alloc::{AllocInput, AllocOutput, allocate_torques};
 pub use control::{BalanceStep, External, Walker, WalkerState};
@@ -37,3 +42,4 @@ pub use setup::{
 pub use summary::{BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, embedded_plan, summary_json};
 pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_full, tune, tune_on};
 pub use walk::{SensorNoise, run_balanced, run_balanced_with};
+pub use wbc::{WbcOutput, WbcSettings, WbcTask, wbc_torques};

@@ -237,6 +237,10 @@ pub struct BalanceSettings {
     /// measured ones (0: measured only; 1: planned only — then, on the plan, the torques
     /// are the plan's own, with its push-off in double support).
     pub planned_force_share: f64,
+    /// The whole-body QP instead of computed torque with the measured force (module
+    /// [`crate::balance::wbc`]): the controller chooses the loaded spheres' forces with the
+    /// torques. `None`: computed torque ([`crate::balance::alloc`]).
+    pub whole_body_qp: Option<crate::balance::wbc::WbcSettings>,
 }
 
 impl Default for BalanceSettings {
@@ -250,6 +254,7 @@ impl Default for BalanceSettings {
             strike_window_phase: 0.8,
             max_wait_s: 0.15,
             planned_force_share: 0.0,
+            whole_body_qp: None,
         }
     }
 }
@@ -258,6 +263,9 @@ impl BalanceSettings {
     /// Checks every value.
     pub fn validate(&self) -> Result<(), SimError> {
         crate::pd::validate_torque_limits(&self.torque_limit_nm)?;
+        if let Some(w) = &self.whole_body_qp {
+            w.validate()?;
+        }
         for (field, v, lo, hi) in [
             ("balance.strike_load_n", self.strike_load_n, 0.0, 1e4),
             (
@@ -290,5 +298,40 @@ impl BalanceSettings {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
+
+    #[test]
+    fn a_parameter_file_reads_back_bit_for_bit() {
+        // The balanced walk is chaotic: one ulp in a gain moves a 10 s walk's speed by
+        // percents (docs/walking.md item 18), so a tuned file must read back exactly
+        // (serde_json's `float_roundtrip`; without it the parser may be off by one ulp).
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let mut v = [0.0; NPARAM];
+            for (x, (lo, hi)) in v.iter_mut().zip(PARAM_BOUNDS) {
+                *x = lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+            }
+            let p = BalanceParams::from_slice(&v).expect("within the bounds");
+            let text = serde_json::to_string(&p).expect("serialise");
+            let q: BalanceParams = serde_json::from_str(&text).expect("parse");
+            let (a, b) = (p.to_array(), q.to_array());
+            for i in 0..NPARAM {
+                assert_eq!(
+                    a[i].to_bits(),
+                    b[i].to_bits(),
+                    "{}: {} vs {}",
+                    PARAM_NAMES[i],
+                    a[i],
+                    b[i]
+                );
+            }
+        }
     }
 }

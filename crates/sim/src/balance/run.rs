@@ -85,6 +85,9 @@ pub struct BalanceMetrics {
     pub strikes: Vec<Strike>,
     /// Sum of the loss samples (eq. 4.4 with α = 1, β = 0.1).
     pub sum_loss: f64,
+    /// Steps whose allocation fell back (a singular computed-torque system, or a
+    /// whole-body QP without a solution, then computed torque).
+    pub fallback_steps: u64,
     /// Sum of the squared step-to-step changes of the commanded torques, (N·m)².
     pub(crate) sum_dtau2: [f64; NJOINT],
     /// The previous step's commanded torques.

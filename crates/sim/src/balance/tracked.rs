@@ -5,10 +5,11 @@
 //! [`crate::balance::control`] blends the measured contact force with J_GRFᵀ F of the plan's
 //! sphere forces at the robot's configuration (report eq. 3.21–3.24,
 //! [`crate::stride::sample::sphere_forces_generalised`]; `BalanceSettings::planned_force_share`).
+//! The walk starts on whichever is tracked.
 
-use biped_dyn::{NQ, center_of_mass, linear_momentum};
+use biped_dyn::{NQ, State, center_of_mass, linear_momentum};
 
-use crate::balance::control::{TABLE_N, Walker};
+use crate::balance::control::{TABLE_N, Walker, WalkerState};
 use crate::balance::shape::{add_shape, shaped_targets};
 use crate::pd::NJOINT;
 use crate::stride::StridePlan;
@@ -53,6 +54,50 @@ impl Walker {
                 (q, qd)
             }
             None => self.plant.target.state(c),
+        }
+    }
+
+    /// The start: on the reference at phase `phase0` of a right stance (0 < φ < φ_L), with
+    /// the reference rates, the feet at touch height.
+    pub fn initial_state(&self, phase0: f64) -> WalkerState {
+        let period = self.stride_time_s();
+        let c = phase0 * period;
+        let (mut q, qd) = self.tracked_state(c);
+        // Start pressed into the ground by the static penetration of one foot (two spheres)
+        // under the robot's weight, so that it does not drop at t = 0.
+        let m = &self.plant.model;
+        q[1] -= biped_contact::static_penetration(
+            &self.plant.contact.params,
+            0.5 * m.total_mass_kg * m.gravity_mps2,
+        );
+        let stance = if phase0.rem_euclid(1.0) < self.left_phase() {
+            0
+        } else {
+            1
+        };
+        WalkerState {
+            dyn_state: State { t: 0.0, q, qd },
+            clock_s: c,
+            stance,
+            last_strike_s: -(phase0.rem_euclid(1.0)
+                - if stance == 0 { 0.0 } else { self.left_phase() })
+                * period,
+            offset: [0.0; NJOINT + 1],
+            strikes: 0,
+            waited_s: 0.0,
+            steps: 0,
+            held: None,
+        }
+    }
+
+    /// Reference pitch (rad) and its two derivatives at clock `c`.
+    pub(crate) fn pitch_ref(&self, c: f64) -> [f64; 3] {
+        if let Some(plan) = &self.plan {
+            return plan.pitch(c);
+        }
+        match self.plant.target.reference().pelvis(c) {
+            Some((p, pd, pdd)) => [p[2], pd[2], pdd[2]],
+            None => [0.0; 3],
         }
     }
 

@@ -173,6 +173,7 @@ pub fn run_balanced_with<O: StepObserver>(
                 m.positive_work_j += (tau * st.qd[3 + j]).max(0.0) * h;
             }
             m.sum_loss += e2.sqrt() + 0.1 * ed2.sqrt();
+            m.fallback_steps += u64::from(info.alloc.singular);
             if let Some(last) = m.last_tau {
                 for j in 0..NJOINT {
                     m.sum_dtau2[j] += (info.alloc.tau[j] - last[j]).powi(2);

@@ -1,0 +1,106 @@
+//! Tests of the whole-body QP: standing on both feet it must hold the pose with the
+//! static forces (Σ f_n = m g, closed form), the planned forces must match the ones the
+//! compliant ground then produces, and the torques must respect their bounds.
+
+use super::*;
+use biped_contact::contact_forces;
+use biped_dyn::{Data, Integrator, Method, State, step};
+
+use crate::balance::{GroundChoice, balanced_plant};
+
+/// Simulates `seconds` of standing with the QP holding `q0`; returns the final state, the
+/// last planned forces, the last measured normal forces and the largest torque.
+fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> (State, [f64; 8], [f64; 4], f64) {
+    let robot = biped_model::Robot::default_robot().expect("test setup");
+    let plant = balanced_plant(&robot, GroundChoice::RubberSole, 0.0).expect("test setup");
+    let model = &plant.model;
+    let contact = &plant.contact;
+    let mut data = Data::new(model);
+    let (_, mut q0) = biped_contact::balanced_stance(model, &mut data, 0.0);
+    q0[1] -= biped_contact::static_penetration(
+        &contact.params,
+        0.25 * model.total_mass_kg * model.gravity_mps2,
+    );
+    let integ = Integrator::new(Method::SemiImplicitEuler, 1e-4).expect("test setup");
+    let mut s = State {
+        t: 0.0,
+        q: q0,
+        qd: [0.0; NQ],
+    };
+    let mut cdata = ContactData::default();
+    let mut qp = DenseQp::default();
+    let mut last = WbcOutput::default();
+    let mut peak: f64 = 0.0;
+    for _ in 0..(seconds / 1e-4) as usize {
+        let mut force = |m: &biped_dyn::Model,
+                         d: &Data,
+                         _t: f64,
+                         q: &[f64; NQ],
+                         qd: &[f64; NQ],
+                         out: &mut [f64; NQ]| {
+            contact_forces(contact, m, d, &mut cdata, out);
+            let mut acc = [f64::NAN; NQ];
+            for i in 2..NQ {
+                acc[i] = 100.0 * (q0[i] - q[i]) - 20.0 * qd[i];
+            }
+            let task = WbcTask {
+                acc,
+                com_acc_x: -5.0 * qd[0],
+                engaged: 0b1111,
+                landing: 0,
+                f_ref: [0.0; 8],
+                limit: [limit; 6],
+            };
+            last = wbc_torques(set, m, contact, (d, &cdata), &task, &mut qp).expect("test setup");
+            for j in 0..6 {
+                out[3 + j] += last.alloc.tau[j];
+                peak = peak.max(last.alloc.tau[j].abs());
+            }
+        };
+        step(model, &mut data, &integ, &mut s, &mut force).expect("test setup");
+    }
+    let meas = [0, 1, 2, 3].map(|k| cdata.spheres[k].normal_n);
+    (s, last.force, meas, peak)
+}
+
+#[test]
+fn stands_with_the_static_forces_and_the_ground_delivers_them() {
+    let (s, planned, meas, peak) = stand(&WbcSettings::default(), 100.0, 2.0);
+    let robot = biped_model::Robot::default_robot().expect("test setup");
+    let model = biped_dyn::Model::new(&robot).expect("test setup");
+    let mg = model.total_mass_kg * model.gravity_mps2;
+    // Closed form: at rest the normal forces carry the weight (0.5 %: the residual motion).
+    let sum_planned: f64 = (0..4).map(|k| planned[2 * k]).sum();
+    let sum_meas: f64 = meas.iter().sum();
+    assert!(
+        (sum_planned - mg).abs() < 5e-3 * mg,
+        "planned {sum_planned} vs m g {mg}"
+    );
+    assert!(
+        (sum_meas - mg).abs() < 5e-3 * mg,
+        "measured {sum_meas} vs m g {mg}"
+    );
+    // The compliant ground delivers what the rigid QP planned, sphere by sphere (1 % of m g).
+    for k in 0..4 {
+        assert!(
+            (planned[2 * k] - meas[k]).abs() < 0.01 * mg,
+            "sphere {k}: planned {} measured {}",
+            planned[2 * k],
+            meas[k]
+        );
+    }
+    assert!(
+        s.qd.iter().all(|v| v.abs() < 1e-3),
+        "still moving: {:?}",
+        s.qd
+    );
+    assert!(peak <= 100.0, "torque {peak} over its bound");
+}
+
+#[test]
+fn the_torque_bound_holds_when_the_task_wants_more() {
+    // With a 5 N·m bound the pose cannot be held (standing needs ~10–20 N·m at the ankles
+    // and hips): the QP must keep every torque within ±5 N·m regardless.
+    let (_, _, _, peak) = stand(&WbcSettings::default(), 5.0, 0.3);
+    assert!(peak <= 5.0, "torque {peak} over the 5 N·m bound");
+}
