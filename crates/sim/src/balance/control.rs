@@ -113,8 +113,8 @@ pub struct BalanceStep {
     pub placement_rad: f64,
     /// Whether a heel strike switched the stance leg in this step (which leg struck).
     pub strike: Option<usize>,
-    /// With the whole-body QP: the constrained spheres (bit s) and the forces (f_n, f_t per
-    /// sphere, N) it planned (rigid formulation; zero otherwise).
+    /// With the whole-body QP, on the steps that solve it: the engaged spheres (bit s) and
+    /// the forces (f_n, f_t per sphere, N) it planned (zero on held steps and without the QP).
     pub wbc: (u8, [f64; 8]),
 }
 
@@ -232,7 +232,6 @@ impl Walker {
         let com_local = self.trunk_com_local;
         let mut placement = 0.0;
         let mut alloc = AllocOutput::default();
-        let mut qp = DenseQp::default();
         // Between two solves of the whole-body QP its torques are held.
         let held = set.whole_body_qp.and_then(|w| {
             s.held
@@ -328,6 +327,8 @@ impl Walker {
                     f_ref,
                     limit,
                 };
+                // The QP's buffers only on the steps that solve it (off the heap).
+                let mut qp = DenseQp::default();
                 let o = wbc_torques(wset, m, contact, (d, cdata), &task, &mut qp).ok()?;
                 wbc_info = (engaged, o.force);
                 Some(o.alloc)

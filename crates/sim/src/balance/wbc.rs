@@ -151,17 +151,13 @@ pub struct WbcTask {
 }
 
 /// Result: the allocation as [`allocate_torques`](crate::balance::allocate_torques)
-/// reports it, the planned sphere forces and accelerations.
+/// reports it and the planned sphere forces.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WbcOutput {
     /// Torques, demand, joints at their limit.
     pub alloc: AllocOutput,
     /// Planned (f_n, f_t) of each sphere (zero unless engaged), N.
     pub force: [f64; 8],
-    /// The planned accelerations q̈.
-    pub qdd: [f64; NQ],
-    /// Inequalities the QP added.
-    pub iterations: usize,
 }
 
 /// Normal and tangential rows n·J, t·J of a point, and its n·J̇q̇, t·J̇q̇, n·v.
@@ -319,10 +315,7 @@ pub fn wbc_torques(
         dyn_row(3 + j, &mut r);
         (0..n).map(|i| r[i] * z[i]).sum::<f64>() + off(3 + j)
     };
-    let mut out = WbcOutput {
-        iterations: sol.iterations,
-        ..WbcOutput::default()
-    };
+    let mut out = WbcOutput::default();
     for j in 0..6 {
         out.alloc.tau[j] = torque(&sol.x, j).clamp(-task.limit[j], task.limit[j]);
         out.alloc.demand[j] = torque(&sol.x_eq, j);
@@ -333,7 +326,6 @@ pub fn wbc_torques(
             out.alloc.saturated |= 1 << ((a - 3) / 2);
         }
     }
-    out.qdd.copy_from_slice(&sol.x[..NQ]);
     for k in 0..ns {
         out.force[2 * which[k]] = sol.x[NQ + 2 * k];
         out.force[2 * which[k] + 1] = sol.x[NQ + 2 * k + 1];

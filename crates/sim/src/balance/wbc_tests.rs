@@ -8,9 +8,21 @@ use biped_dyn::{Data, Integrator, Method, State, step};
 
 use crate::balance::{GroundChoice, balanced_plant};
 
-/// Simulates `seconds` of standing with the QP holding `q0`; returns the final state, the
-/// last planned forces, the last measured normal forces and the largest torque.
-fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> (State, [f64; 8], [f64; 4], f64) {
+/// What a standing run ends with.
+struct Standing {
+    state: State,
+    /// Last planned (f_n, f_t) per sphere, N.
+    planned: [f64; 8],
+    /// Last measured normal force per sphere, N.
+    measured: [f64; 4],
+    /// Largest commanded |τ|, N·m.
+    peak: f64,
+    /// Largest unconstrained demand |τ| (the QP with its equalities only), N·m.
+    demand_peak: f64,
+}
+
+/// Simulates `seconds` of standing with the QP holding the balanced stance.
+fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> Standing {
     let robot = biped_model::Robot::default_robot().expect("test setup");
     let plant = balanced_plant(&robot, GroundChoice::RubberSole, 0.0).expect("test setup");
     let model = &plant.model;
@@ -31,6 +43,7 @@ fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> (State, [f64; 8], [f64;
     let mut qp = DenseQp::default();
     let mut last = WbcOutput::default();
     let mut peak: f64 = 0.0;
+    let mut demand_peak: f64 = 0.0;
     for _ in 0..(seconds / 1e-4) as usize {
         let mut force = |m: &biped_dyn::Model,
                          d: &Data,
@@ -55,17 +68,29 @@ fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> (State, [f64; 8], [f64;
             for j in 0..6 {
                 out[3 + j] += last.alloc.tau[j];
                 peak = peak.max(last.alloc.tau[j].abs());
+                demand_peak = demand_peak.max(last.alloc.demand[j].abs());
             }
         };
         step(model, &mut data, &integ, &mut s, &mut force).expect("test setup");
     }
-    let meas = [0, 1, 2, 3].map(|k| cdata.spheres[k].normal_n);
-    (s, last.force, meas, peak)
+    Standing {
+        state: s,
+        planned: last.force,
+        measured: [0, 1, 2, 3].map(|k| cdata.spheres[k].normal_n),
+        peak,
+        demand_peak,
+    }
 }
 
 #[test]
 fn stands_with_the_static_forces_and_the_ground_delivers_them() {
-    let (s, planned, meas, peak) = stand(&WbcSettings::default(), 100.0, 2.0);
+    let Standing {
+        state: s,
+        planned,
+        measured: meas,
+        peak,
+        ..
+    } = stand(&WbcSettings::default(), 100.0, 2.0);
     let robot = biped_model::Robot::default_robot().expect("test setup");
     let model = biped_dyn::Model::new(&robot).expect("test setup");
     let mg = model.total_mass_kg * model.gravity_mps2;
@@ -99,8 +124,14 @@ fn stands_with_the_static_forces_and_the_ground_delivers_them() {
 
 #[test]
 fn the_torque_bound_holds_when_the_task_wants_more() {
-    // With a 5 N·m bound the pose cannot be held (standing needs ~10–20 N·m at the ankles
-    // and hips): the QP must keep every torque within ±5 N·m regardless.
-    let (_, _, _, peak) = stand(&WbcSettings::default(), 5.0, 0.3);
-    assert!(peak <= 5.0, "torque {peak} over the 5 N·m bound");
+    // With a 5 N·m bound the QP must keep every torque within ±5 N·m, and the bound must
+    // have been active: the same QP without its inequalities (the reported demand, a
+    // second solution of the same problem) asks for more.
+    let r = stand(&WbcSettings::default(), 5.0, 0.3);
+    assert!(
+        r.demand_peak > 5.0,
+        "the bound was never needed ({} N·m)",
+        r.demand_peak
+    );
+    assert!(r.peak <= 5.0, "torque {} over the 5 N·m bound", r.peak);
 }
