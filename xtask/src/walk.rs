@@ -136,6 +136,20 @@ pub struct Args {
     /// parameters' own choice).
     #[arg(long)]
     pub whole_body_qp: bool,
+    /// Balanced mode: fade the reshaping of these joint kinds out over the swing
+    /// (`hip,knee,ankle`, any of them, or `none`), so that the swing leg tracks the plan or
+    /// the human itself (default: the parameter file's own choice, none without one).
+    #[arg(long)]
+    pub shape_swing_fade: Option<String>,
+    /// Balanced mode, with --tune: change cost weights, `name=value` separated by commas
+    /// (names: fall, speed, effort, limit, stride_time, pitch, worst_joint, stride_length;
+    /// the others keep `TuneConfig::standard`'s).
+    #[arg(long)]
+    pub tune_weights: Option<String>,
+    /// Balanced mode, with --tune: the rollout window, s (default 6; the second snapshot is
+    /// one window after the start, so a longer window also judges later steps).
+    #[arg(long)]
+    pub tune_window_s: Option<f64>,
 }
 
 impl Args {
@@ -172,6 +186,9 @@ impl Args {
             tune_iterations: 30,
             tune_keep_shape: false,
             whole_body_qp: false,
+            shape_swing_fade: None,
+            tune_weights: None,
+            tune_window_s: None,
         }
     }
 }

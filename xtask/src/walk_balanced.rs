@@ -262,6 +262,7 @@ pub fn run(args: &Args) -> Result<()> {
                 plan: w.plan().map(|_| "stride_plan.json".to_string()),
                 planned_force_share: w.settings.planned_force_share,
                 whole_body_qp: w.settings.whole_body_qp,
+                shape_swing_fade: w.settings.shape_swing_fade,
             };
             cli::write_text(
                 &dir.join("balanced.json"),

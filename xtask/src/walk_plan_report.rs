@@ -179,8 +179,10 @@ pub const QP_WALK: CommittedWalk = CommittedWalk {
          the loaded spheres together (base rows exact, torque bounds and friction cones as \
          constraints, the loaded spheres held on the ground, the stance foot landed flat in \
          mid-stance), so that the push-off in double support is the controller's decision \
-         rather than a 50/50 blend of planned and measured forces. Tuned by the swarm. \
-         docs/walking.md item 18.",
+         rather than a 50/50 blend of planned and measured forces; the swarm's reshaping of \
+         the knee and ankle targets acts in stance only (faded out over the swing, so the \
+         swing leg tracks the plan itself). Tuned by the swarm. The set that tracks every \
+         joint within 5° of the human. docs/walking.md items 18–19.",
     prefix: "walk_qp",
 };
 

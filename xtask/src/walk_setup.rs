@@ -36,6 +36,12 @@ pub struct TunedFile {
     /// The whole-body QP's settings, if the parameters were tuned with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub whole_body_qp: Option<biped_sim::balance::WbcSettings>,
+    /// Which joint kinds' reshaping fades out over the swing (absent: none).
+    #[serde(
+        default,
+        skip_serializing_if = "biped_sim::balance::SwingFade::is_none"
+    )]
+    pub shape_swing_fade: biped_sim::balance::SwingFade,
 }
 
 /// Reads a tuned-parameter file.
@@ -44,6 +50,67 @@ pub fn read_tuned(path: &Path) -> Result<TunedFile> {
     f.params
         .validate()
         .map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    Ok(f)
+}
+
+/// `--tune-weights name=value,…`: overrides of the swarm's cost weights.
+fn set_tune_weights(cfg: &mut TuneConfig, list: &str) -> Result<()> {
+    const NAMES: [&str; 8] = [
+        "fall",
+        "speed",
+        "effort",
+        "limit",
+        "stride_time",
+        "pitch",
+        "worst_joint",
+        "stride_length",
+    ];
+    for item in list.split(',').map(str::trim) {
+        let parsed = item
+            .split_once('=')
+            .and_then(|(k, v)| Some((k.trim(), v.trim().parse::<f64>().ok()?)));
+        let Some((key, value)) = parsed else {
+            return Err(bad(format!(
+                "--tune-weights {list:?}: {item:?} is not name=number"
+            )));
+        };
+        if !(value.is_finite() && (0.0..=1e6).contains(&value)) {
+            return Err(bad(format!(
+                "--tune-weights {list:?}: {key} = {value}: a weight must be finite and in [0, 1e6]"
+            )));
+        }
+        match NAMES.iter().position(|n| *n == key) {
+            Some(i) if i < 6 => cfg.weights[i] = value,
+            Some(i) => cfg.extra_weights[i - 6] = value,
+            None => {
+                return Err(bad(format!(
+                    "--tune-weights {list:?}: unknown weight {key:?}; expected one of {}",
+                    NAMES.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `--shape-swing-fade`: joint kinds (hip, knee, ankle) separated by commas, or `none`.
+fn parse_swing_fade(list: &str) -> Result<biped_sim::balance::SwingFade> {
+    let mut f = biped_sim::balance::SwingFade::default();
+    if list.trim() == "none" {
+        return Ok(f);
+    }
+    for kind in list.split(',').map(str::trim) {
+        match kind {
+            "hip" => f.hip = true,
+            "knee" => f.knee = true,
+            "ankle" => f.ankle = true,
+            other => {
+                return Err(bad(format!(
+                    "--shape-swing-fade {list:?}: unknown joint kind {other:?}; expected hip, knee, ankle (comma-separated) or none"
+                )));
+            }
+        }
+    }
     Ok(f)
 }
 
@@ -107,6 +174,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
         Some(p) => {
             let f = read_tuned(p)?;
             wbc = f.whole_body_qp;
+            settings.shape_swing_fade = f.shape_swing_fade;
             let plan = match &f.plan {
                 Some(rel) => {
                     let path = p.parent().unwrap_or(Path::new(".")).join(rel);
@@ -131,6 +199,9 @@ pub fn setup(args: &Args) -> Result<Setup> {
         wbc = Some(biped_sim::balance::WbcSettings::default());
     }
     settings.whole_body_qp = wbc;
+    if let Some(list) = &args.shape_swing_fade {
+        settings.shape_swing_fade = parse_swing_fade(list)?;
+    }
     settings.validate().map_err(bad)?;
     let ground = ground_of(&args.ground)?;
     let mut walker = balanced_walker(
@@ -186,6 +257,12 @@ pub fn setup(args: &Args) -> Result<Setup> {
     if args.tune_robust && !args.tune {
         return Err(bad("--tune-robust needs --tune"));
     }
+    if args.tune_weights.is_some() && !args.tune {
+        return Err(bad("--tune-weights needs --tune"));
+    }
+    if args.tune_window_s.is_some() && !args.tune {
+        return Err(bad("--tune-window-s needs --tune"));
+    }
     if args.tune_keep_shape && !args.tune {
         return Err(bad("--tune-keep-shape needs --tune"));
     }
@@ -207,6 +284,17 @@ pub fn setup(args: &Args) -> Result<Setup> {
             cfg.free = (0..biped_sim::balance::NPARAM).map(|i| i < n).collect();
         }
         cfg.pushes_n = tune_pushes;
+        if let Some(list) = &args.tune_weights {
+            set_tune_weights(&mut cfg, list)?;
+        }
+        if let Some(w) = args.tune_window_s {
+            if !(w.is_finite() && (0.5..=30.0).contains(&w)) {
+                return Err(bad(format!(
+                    "--tune-window-s {w}: the rollout window must be 0.5–30 s"
+                )));
+            }
+            cfg.window_s = w;
+        }
         let mut others = Vec::new();
         if args.tune_robust {
             for (slope_deg, trunk) in [(2.0f64, 1.0), (-2.0, 1.0), (0.0, 1.2), (0.0, 0.8)] {
@@ -226,11 +314,15 @@ pub fn setup(args: &Args) -> Result<Setup> {
         bar.finish_and_clear();
         s.walker = s.walker.with_params(out.params)?;
         s.params_source = format!(
-            "--tune{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
+            "--tune{}{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
             if args.tune_robust {
                 " --tune-robust (also ±2° slopes, trunk mass ±20 %)"
             } else {
                 ""
+            },
+            match &args.tune_weights {
+                Some(w) => format!(" --tune-weights {w}"),
+                None => String::new(),
             },
             cfg.particles,
             cfg.iterations,

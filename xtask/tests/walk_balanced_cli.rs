@@ -226,6 +226,53 @@ fn plan_flags_bad_input_is_one_line_and_exit_2() {
             "walk",
             "--mode",
             "balanced",
+            "--shape-swing-fade",
+            "ankle,elbow",
+        ],
+        "unknown joint kind \"elbow\"",
+    );
+    assert_bad(
+        &["walk", "--mode", "balanced", "--tune-weights", "speed=2"],
+        "--tune-weights needs --tune",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--tune",
+            "--tune-weights",
+            "speed=2,sped=1",
+        ],
+        "unknown weight \"sped\"",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--tune",
+            "--tune-weights",
+            "speed=-1",
+        ],
+        "must be finite and in [0, 1e6]",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--tune",
+            "--tune-window-s",
+            "0.1",
+        ],
+        "the rollout window must be 0.5–30 s",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
             "--tune",
             "--tune-particles",
             "1",
@@ -285,21 +332,36 @@ fn whole_body_qp_settings_in_a_params_file_are_checked() {
     wbc["friction"] = 0.7.into();
     wbc["frction"] = 0.7.into();
     refused(&mut v, &wbc, "typo.json", "frction");
+    // A misspelt joint kind in the swing fade is refused too.
+    wbc = serde_json::json!(null);
+    v["shape_swing_fade"] = serde_json::json!({"ankel": true});
+    refused(&mut v, &wbc, "fade_typo.json", "ankel");
 }
 
 #[test]
 fn the_qp_set_walks_with_the_human_stride_and_no_fallback() {
-    // fixtures/walk/balanced_qp.json carries the whole-body QP's settings: the walk uses the
-    // QP (no step falls back to computed torque), plans within ±100 N·m, and its stride
-    // time is the human's within 10 % (issue 10's aim; the committed run: 1.205 s against
-    // 1.226 s over 10 s).
+    // fixtures/walk/balanced_qp.json carries the whole-body QP's settings and the swing fade
+    // of the knees' and ankles' reshaping: the walk uses the QP (no step falls back to
+    // computed torque), plans within ±100 N·m, its stride time is the human's within 10 %
+    // and every joint's RMS error against the human is within issue 10's 5° (the committed
+    // run over 6 s: 1.232 s against 1.226 s; RMS 3.6–4.7°).
     let v = walk_6s("fixtures/walk/balanced_qp.json");
     assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
     assert_eq!(v["allocation"], "whole-body QP (biped_sim::balance::wbc)");
     assert_eq!(v["fallback_steps"], 0);
     assert_eq!(v["whole_body_qp"]["every_steps"], 10);
+    assert_eq!(v["shape_swing_fade"]["knee"], true);
+    assert_eq!(v["shape_swing_fade"]["ankle"], true);
+    assert_eq!(v["shape_swing_fade"]["hip"], false);
     for (j, f) in v["commanded_over_limit_fraction"].as_object().expect("map") {
         assert_eq!(f.as_f64(), Some(0.0), "{j}");
+    }
+    for (j, e) in v["rms_deg"].as_object().expect("map") {
+        let e = e.as_f64().expect("rms");
+        assert!(
+            e <= 5.0,
+            "{j}: {e} deg RMS against the human (issue 10: <= 5)"
+        );
     }
     assert_human_stride_time(&v);
 }

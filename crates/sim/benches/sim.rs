@@ -80,7 +80,7 @@ fn snapshot(c: &mut Criterion) {
 /// Issue 10: the 10 s balanced free walk with the committed parameters on one core, and
 /// one tuning iteration's rollouts (8 particles × 2 snapshots × 1 s) on 1 and 2 threads.
 /// A committed set under `fixtures/walk/` that tracks the committed plan, with its share of
-/// planned forces and its whole-body QP settings (if any).
+/// planned forces, its whole-body QP settings and its swing fade (if any).
 fn plan_walker(robot: &biped_model::Robot, file: &str) -> biped_sim::balance::Walker {
     use biped_sim::balance::{BalanceParams, BalanceSettings, GroundChoice, balanced_walker};
     let path = format!("{}/../../fixtures/walk/{file}", env!("CARGO_MANIFEST_DIR"));
@@ -90,6 +90,10 @@ fn plan_walker(robot: &biped_model::Robot, file: &str) -> biped_sim::balance::Wa
     let settings = BalanceSettings {
         planned_force_share: v["planned_force_share"].as_f64().unwrap_or(0.0),
         whole_body_qp: serde_json::from_value(v["whole_body_qp"].clone()).expect("wbc"),
+        shape_swing_fade: match v.get("shape_swing_fade") {
+            Some(f) => serde_json::from_value(f.clone()).expect("fade"),
+            None => Default::default(),
+        },
         ..BalanceSettings::default()
     };
     balanced_walker(robot, GroundChoice::RubberSole, 0.0, params, settings)

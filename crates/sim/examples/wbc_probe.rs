@@ -126,6 +126,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         planned_force_share: v["planned_force_share"].as_f64().unwrap_or(0.0),
         ..BalanceSettings::default()
     };
+    if let Some(f) = v.get("shape_swing_fade") {
+        settings.shape_swing_fade = serde_json::from_value(f.clone())?;
+    }
     if env("NOQP").is_none() {
         settings.whole_body_qp = Some(w);
     }

@@ -39,6 +39,7 @@ pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver,
 pub use setup::{
     GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness, plan_fits,
 };
+pub use shape::SwingFade;
 pub use summary::{BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, embedded_plan, summary_json};
 pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_full, tune, tune_on};
 pub use walk::{SensorNoise, run_balanced, run_balanced_with};

@@ -241,6 +241,9 @@ pub struct BalanceSettings {
     /// [`crate::balance::wbc`]): the controller chooses the loaded spheres' forces with the
     /// torques. `None`: computed torque ([`crate::balance::alloc`]).
     pub whole_body_qp: Option<crate::balance::wbc::WbcSettings>,
+    /// Which joint kinds' reshaping fades out over the swing (module
+    /// [`crate::balance::shape`]); none by default.
+    pub shape_swing_fade: crate::balance::shape::SwingFade,
 }
 
 impl Default for BalanceSettings {
@@ -255,6 +258,7 @@ impl Default for BalanceSettings {
             max_wait_s: 0.15,
             planned_force_share: 0.0,
             whole_body_qp: None,
+            shape_swing_fade: crate::balance::shape::SwingFade::default(),
         }
     }
 }

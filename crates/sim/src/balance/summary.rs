@@ -77,6 +77,7 @@ pub fn summary_json(
         "planned_force_share": w.settings.planned_force_share,
         "allocation": if w.settings.whole_body_qp.is_some() { "whole-body QP (biped_sim::balance::wbc)" } else { "computed torque with the measured contact force (biped_sim::balance::alloc)" },
         "whole_body_qp": w.settings.whole_body_qp,
+        "shape_swing_fade": w.settings.shape_swing_fade,
         "fallback_steps": m.fallback_steps,
         "completed": r.survived(),
         "fell": r.fall.is_some(),

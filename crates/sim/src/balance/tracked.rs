@@ -10,7 +10,7 @@
 use biped_dyn::{NQ, State, center_of_mass, linear_momentum};
 
 use crate::balance::control::{TABLE_N, Walker, WalkerState};
-use crate::balance::shape::{add_shape, shaped_targets};
+use crate::balance::shape::{ShapeTiming, add_shape, shaped_targets};
 use crate::pd::NJOINT;
 use crate::stride::StridePlan;
 
@@ -119,15 +119,25 @@ impl Walker {
     }
 
     /// Joint targets at clock `c` with the reshaping `shape`: the plan's joints (or the
-    /// human's) plus the periodic offset.
+    /// human's) plus the periodic offset (faded over the swing for the joint kinds of
+    /// `BalanceSettings::shape_swing_fade`).
     pub(crate) fn targets(
         &self,
         shape: &[f64; crate::balance::shape::NSHAPE],
         c: f64,
     ) -> ([f64; NJOINT], [f64; NJOINT], [f64; NJOINT]) {
+        let (fade, toe_off) = (self.settings.shape_swing_fade, self.settings.toe_off_phase);
         match &self.plan {
-            None => shaped_targets(&self.plant.target, shape, c),
-            Some(plan) => add_shape(plan.joints(c), shape, c, plan.left_phase, plan.period_s),
+            None => shaped_targets(&self.plant.target, shape, c, fade, toe_off),
+            Some(plan) => {
+                let timing = ShapeTiming {
+                    period_s: plan.period_s,
+                    left_phase: plan.left_phase,
+                    fade,
+                    toe_off,
+                };
+                add_shape(plan.joints(c), shape, c, &timing)
+            }
         }
     }
 }
