@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import biped
+from conftest import fixture_path
 
 
 def test_sizing_equals_cli(robot, cli):
@@ -81,3 +82,28 @@ def test_balanced_walk_equals_cli(cli):
         assert v == 0.0, j
     np.testing.assert_allclose(np.diff(r.series["time"]), 1e-3, rtol=1e-9)
     assert "tau_ankle_r_Nm" in r.series and "q_la_ddot" in r.series
+
+
+def test_a_tuned_set_walks_as_the_cli(cli):
+    # A tuned-parameter file through Python: the QP set (its plan, whole-body QP settings
+    # and swing fade) gives the CLI's walk to the last digit, and every joint within issue
+    # 10's 5 degrees RMS of the human (docs/walking.md item 19).
+    path = fixture_path("walk", "balanced_qp.json")
+    out = cli("walk", "--mode", "balanced", "--seconds", "4", "--params", path, "--json")
+    s = biped.walk(mode="balanced", seconds=4.0, params=path).summary
+    assert s["allocation"] == out["allocation"] == "whole-body QP (biped_sim::balance::wbc)"
+    assert s["shape_swing_fade"] == {"hip": False, "knee": True, "ankle": True}
+    assert s["params_source"] == out["params_source"]
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12)
+    for j, v in out["rms_deg"].items():
+        assert s["rms_deg"][j] == pytest.approx(v, rel=1e-12), j
+        assert v <= 5.0, j
+
+
+def test_a_bad_tuned_set_is_a_value_error(tmp_path):
+    bad = tmp_path / "set.json"
+    bad.write_text('{"robot": "x"')
+    with pytest.raises(ValueError, match="line 1, column"):
+        biped.walk(mode="balanced", seconds=1.0, params=str(bad))
+    with pytest.raises(ValueError, match="balanced"):
+        biped.walk(mode="report", seconds=1.0, params=str(bad))

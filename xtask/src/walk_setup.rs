@@ -7,42 +7,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use biped_sim::balance::{
-    BalanceParams, BalanceSettings, GroundChoice, TuneConfig, Walker, balanced_walker,
-};
-use serde::{Deserialize, Serialize};
+use biped_sim::balance::{BalanceSettings, GroundChoice, TuneConfig, Walker, balanced_walker};
 
 use crate::cli::{self, bad};
 use crate::walk::Args;
 
-/// The committed tuned parameters (`fixtures/walk/balanced.json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TunedFile {
-    /// Robot the parameters were tuned for.
-    pub robot: String,
-    /// Ground they were tuned on.
-    pub ground: String,
-    /// How they were obtained (command, budget, seed).
-    pub obtained: String,
-    /// The parameters.
-    pub params: BalanceParams,
-    /// The planned stride they track (a `stride_plan.json` beside this file), if any.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub plan: Option<String>,
-    /// With a plan: the share of the planned sphere forces in the computed torque.
-    #[serde(default)]
-    pub planned_force_share: f64,
-    /// The whole-body QP's settings, if the parameters were tuned with it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub whole_body_qp: Option<biped_sim::balance::WbcSettings>,
-    /// Which joint kinds' reshaping fades out over the swing (absent: none).
-    #[serde(
-        default,
-        skip_serializing_if = "biped_sim::balance::SwingFade::is_none"
-    )]
-    pub shape_swing_fade: biped_sim::balance::SwingFade,
-}
+pub use biped_sim::balance::TunedFile;
 
 /// Reads a tuned-parameter file.
 pub fn read_tuned(path: &Path) -> Result<TunedFile> {

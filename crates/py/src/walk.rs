@@ -177,9 +177,12 @@ fn summary<'py>(
 /// `update`: `printed` (eq. 4.3) or `standard`; `derivative`: `fd` or `measured`; `robot`:
 /// another robot (the embedded reference scaled to its height and mass, keeping cadence;
 /// default: the default robot with the report's scaling, as the CLI). Records every
-/// `record_every`-th 0.1 ms step. Same defaults as `cargo xtask walk`.
+/// `record_every`-th 0.1 ms step; `params` (balanced mode): a tuned-parameter file such
+/// as `fixtures/walk/balanced_qp.json`, replayed with its plan, QP settings and swing fade
+/// as by the CLI's `--params` (default: the embedded committed set). Same defaults as
+/// `cargo xtask walk`.
 #[pyfunction]
-#[pyo3(signature = (*, mode = "report", seconds = 10.0, seed = 1, robot = None, pso = "online", update = "printed", derivative = "fd", window_ms = 2.0, advance_ms = 200.0, record_every = 10))]
+#[pyo3(signature = (*, mode = "report", seconds = 10.0, seed = 1, robot = None, pso = "online", update = "printed", derivative = "fd", window_ms = 2.0, advance_ms = 200.0, record_every = 10, params = None))]
 #[allow(clippy::too_many_arguments)]
 fn walk(
     py: Python<'_>,
@@ -193,11 +196,17 @@ fn walk(
     window_ms: f64,
     advance_ms: f64,
     record_every: u64,
+    params: Option<std::path::PathBuf>,
 ) -> PyResult<WalkResult> {
     let modes: Vec<(&str, Mode)> = MODES.iter().map(|m| (m.name(), *m)).collect();
     let mode = pick("mode", mode, &modes)?;
     if mode == Mode::Balanced {
-        return walk_balanced(py, seconds, robot, record_every);
+        return walk_balanced(py, seconds, robot, record_every, params.as_deref());
+    }
+    if params.is_some() {
+        return Err(value_error(
+            "params: a tuned-parameter file is for mode=\"balanced\" only",
+        ));
     }
     let scheme = pick(
         "pso",
@@ -271,17 +280,20 @@ fn walk(
     })
 }
 
-/// The free walk (issue 10, `biped_sim::balance`) with the committed parameters: same
-/// summary as `cargo xtask walk --mode balanced --json`, series as numpy arrays.
+/// The free walk (issue 10, `biped_sim::balance`) with the committed parameters, or with
+/// the tuned-parameter file `params` (its plan, QP settings and swing fade as the CLI's
+/// `--params`): same summary as `cargo xtask walk --mode balanced --json`, series as numpy
+/// arrays.
 fn walk_balanced(
     py: Python<'_>,
     seconds: f64,
     robot: Option<&Robot>,
     record_every: u64,
+    params: Option<&std::path::Path>,
 ) -> PyResult<WalkResult> {
     use biped_sim::balance::{
         BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, balanced_walker,
-        committed_params, run_balanced, summary_json,
+        committed_params, read_tuned, run_balanced, summary_json, tuned_walker,
     };
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
         return Err(value_error(format!(
@@ -291,7 +303,6 @@ fn walk_balanced(
     if record_every == 0 {
         return Err(value_error("record_every: must be >= 1"));
     }
-    let (params, _) = committed_params().py()?;
     let default_robot;
     let (r, name) = match robot {
         Some(r) => (&r.robot, r.robot.name.clone()),
@@ -300,14 +311,34 @@ fn walk_balanced(
             (&default_robot, default_robot.name.clone())
         }
     };
-    let w = balanced_walker(
-        r,
-        GroundChoice::RubberSole,
-        0.0,
-        params,
-        BalanceSettings::default(),
-    )
-    .py()?;
+    let (w, source) = match params {
+        Some(path) => {
+            let f = read_tuned(path).py()?;
+            let dir = path.parent().unwrap_or(std::path::Path::new("."));
+            let w = tuned_walker(
+                r,
+                GroundChoice::RubberSole,
+                0.0,
+                &f,
+                dir,
+                BalanceSettings::default(),
+            )
+            .py()?;
+            (w, path.display().to_string())
+        }
+        None => {
+            let (p, _) = committed_params().py()?;
+            let w = balanced_walker(
+                r,
+                GroundChoice::RubberSole,
+                0.0,
+                p,
+                BalanceSettings::default(),
+            )
+            .py()?;
+            (w, "fixtures/walk/balanced.json (embedded)".to_string())
+        }
+    };
     let (run, table, wall) = py
         .detach(|| -> Result<_, biped_sim::SimError> {
             let start = w.initial_state(0.2);
@@ -318,14 +349,7 @@ fn walk_balanced(
             Ok((run, rec.to_table("walk balanced")?, wall))
         })
         .py()?;
-    let v = summary_json(
-        &w,
-        &run,
-        None,
-        &name,
-        "fixtures/walk/balanced.json (embedded)",
-        wall,
-    );
+    let v = summary_json(&w, &run, None, &name, &source, wall);
     let summary = crate::json_to_py(py, &v)?.cast_into::<PyDict>()?;
     let series = crate::storage::table_to_dict(py, &table)?
         .get_item("columns")?

@@ -26,6 +26,7 @@ pub mod shape;
 pub mod summary;
 pub mod tracked;
 pub mod tune;
+pub mod tuned;
 pub mod walk;
 pub mod wbc;
 pub mod wbc_sets;
@@ -42,5 +43,6 @@ pub use setup::{
 pub use shape::SwingFade;
 pub use summary::{BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, embedded_plan, summary_json};
 pub use tune::{TuneConfig, TuneOutcome, rollout_cost, rollout_cost_full, tune, tune_on};
+pub use tuned::{TunedFile, parse_tuned, read_plan_file, read_tuned, tuned_walker};
 pub use walk::{SensorNoise, run_balanced, run_balanced_with};
 pub use wbc::{WbcOutput, WbcSettings, WbcTask, wbc_torques};

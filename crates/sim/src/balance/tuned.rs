@@ -1,0 +1,196 @@
+//! A tuned-parameter file (`fixtures/walk/balanced*.json`, written by `walk --mode balanced
+//! --tune --out DIR`): the 30 parameters of [`crate::balance::params`] with what the
+//! controller needs to replay them — the planned stride they track (a `stride_plan.json`
+//! beside the file, module [`crate::stride`]), the share of planned forces in the computed
+//! torque, the whole-body QP's settings (module [`crate::balance::wbc`]) and the swing fade
+//! of the reshaping (module [`crate::balance::shape`]). Shared by the CLI and the Python
+//! package, so that both replay a set the same way.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::balance::control::Walker;
+use crate::balance::params::{BalanceParams, BalanceSettings};
+use crate::balance::setup::{GroundChoice, balanced_walker, plan_fits};
+use crate::balance::shape::SwingFade;
+use crate::balance::wbc::WbcSettings;
+use crate::error::SimError;
+use crate::stride::{PlanFile, StridePlan};
+
+/// A tuned-parameter file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TunedFile {
+    /// Robot the parameters were tuned for.
+    pub robot: String,
+    /// Ground they were tuned on.
+    pub ground: String,
+    /// How they were obtained (command, budget, seed).
+    pub obtained: String,
+    /// The parameters.
+    pub params: BalanceParams,
+    /// The planned stride they track (a `stride_plan.json` beside this file), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<String>,
+    /// With a plan: the share of the planned sphere forces in the computed torque.
+    #[serde(default)]
+    pub planned_force_share: f64,
+    /// The whole-body QP's settings, if the parameters were tuned with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub whole_body_qp: Option<WbcSettings>,
+    /// Which joint kinds' reshaping fades out over the swing (absent: none).
+    #[serde(default, skip_serializing_if = "SwingFade::is_none")]
+    pub shape_swing_fade: SwingFade,
+}
+
+fn bad(origin: &str, message: String) -> SimError {
+    SimError::BadSetting {
+        field: origin.to_string(),
+        message,
+    }
+}
+
+/// Parses a tuned file's text; `origin` (the path) names it in errors, with the line and
+/// column of a JSON error; the parameters are validated.
+pub fn parse_tuned(text: &str, origin: &str) -> Result<TunedFile, SimError> {
+    let f: TunedFile = serde_json::from_str(text).map_err(|e| {
+        bad(
+            origin,
+            format!("line {}, column {}: {e}", e.line(), e.column()),
+        )
+    })?;
+    f.params.validate()?;
+    Ok(f)
+}
+
+/// Reads and parses a tuned file ([`parse_tuned`]).
+pub fn read_tuned(path: &Path) -> Result<TunedFile, SimError> {
+    let origin = path.display().to_string();
+    let text =
+        biped_model::read_text(path).map_err(|e| bad(&origin, format!("cannot read: {e}")))?;
+    parse_tuned(&text, &origin)
+}
+
+/// Reads a planned stride (`stride_plan.json`).
+pub fn read_plan_file(path: &Path) -> Result<StridePlan, SimError> {
+    let origin = path.display().to_string();
+    let text =
+        biped_model::read_text(path).map_err(|e| bad(&origin, format!("cannot read: {e}")))?;
+    let f: PlanFile = serde_json::from_str(&text).map_err(|e| {
+        bad(
+            &origin,
+            format!("line {}, column {}: {e}", e.line(), e.column()),
+        )
+    })?;
+    StridePlan::from_file(&f).map_err(|e| bad(&origin, e.to_string()))
+}
+
+/// The walker that replays `file` (read from `dir`, where its plan lies) on `robot`: its
+/// parameters, planned-force share, QP settings and swing fade over `base`, tracking its
+/// plan. A plan made for another robot (it would need a force on this robot's trunk,
+/// [`plan_fits`]) is refused with what to do: plan this robot's stride first.
+pub fn tuned_walker(
+    robot: &biped_model::Robot,
+    ground: GroundChoice,
+    slope_rad: f64,
+    file: &TunedFile,
+    dir: &Path,
+    base: BalanceSettings,
+) -> Result<Walker, SimError> {
+    let settings = BalanceSettings {
+        planned_force_share: file.planned_force_share,
+        whole_body_qp: file.whole_body_qp,
+        shape_swing_fade: file.shape_swing_fade,
+        ..base
+    };
+    let walker = balanced_walker(robot, ground, slope_rad, file.params, settings)?;
+    let Some(rel) = &file.plan else {
+        return Ok(walker);
+    };
+    let path = dir.join(rel);
+    let plan = read_plan_file(&path)?;
+    if !plan_fits(&walker, &plan) {
+        let c = plan.check(&walker.plant.model, &walker.plant.contact);
+        return Err(bad(
+            &path.display().to_string(),
+            format!(
+                "planned for another robot: it would need {:.0} N / {:.0} N / {:.1} N·m RMS on \
+                 this robot's trunk; plan this robot's stride first (`cargo xtask walk --mode \
+                 balanced --robot ROBOT --params FILE --tune --out DIR` re-plans it and \
+                 writes a set that tracks it)",
+                c.base_residual_rms[0], c.base_residual_rms[1], c.base_residual_rms[2]
+            ),
+        ));
+    }
+    walker.with_plan(plan)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fixture(name: &str) -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/walk")
+            .join(name)
+    }
+
+    #[test]
+    fn the_committed_qp_set_replays_with_its_plan_qp_and_fade() {
+        // fixtures/walk/balanced_qp.json names stride_plan.json, carries the QP's settings
+        // and fades the knees' and ankles' reshaping (docs/walking.md items 18–19).
+        let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
+        let robot = biped_model::Robot::default_robot().expect("robot");
+        let w = tuned_walker(
+            &robot,
+            GroundChoice::RubberSole,
+            0.0,
+            &f,
+            &fixture(""),
+            BalanceSettings::default(),
+        )
+        .expect("walker");
+        assert!(w.plan().is_some());
+        assert!(w.settings.whole_body_qp.is_some());
+        assert!(w.settings.shape_swing_fade.knee && w.settings.shape_swing_fade.ankle);
+        assert!(!w.settings.shape_swing_fade.hip);
+    }
+
+    #[test]
+    fn bad_files_name_the_file_and_the_place() {
+        let e = parse_tuned("{\"robot\": 1}", "x.json").expect_err("bad");
+        let m = e.to_string();
+        assert!(m.starts_with("x.json: line 1, column"), "{m}");
+        let text = std::fs::read_to_string(fixture("balanced_qp.json")).expect("fixture");
+        let typo = text.replace("\"shape_swing_fade\"", "\"shape_swing_fad\"");
+        let m = parse_tuned(&typo, "y.json").expect_err("typo").to_string();
+        assert!(m.contains("shape_swing_fad"), "{m}");
+        let e = read_tuned(Path::new("/nonexistent/set.json")).expect_err("missing");
+        assert!(e.to_string().contains("cannot read"), "{e}");
+    }
+
+    #[test]
+    fn a_plan_for_another_robot_is_refused_with_what_to_do() {
+        // The default robot's plan on a robot with a 10 % heavier trunk needs tens of newtons
+        // on its trunk (docs/walking.md item 17: 5 N / 44 N / 2.7 N·m RMS), over the 1 N of
+        // plan_fits.
+        let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
+        let mut robot = biped_model::Robot::default_robot().expect("robot");
+        robot.segments.trunk.mass_kg *= 1.1;
+        robot.total_mass_kg += robot.segments.trunk.mass_kg / 11.0;
+        let e = tuned_walker(
+            &robot,
+            GroundChoice::RubberSole,
+            0.0,
+            &f,
+            &fixture(""),
+            BalanceSettings::default(),
+        )
+        .expect_err("another robot");
+        assert!(
+            e.to_string().contains("plan this robot's stride first"),
+            "{e}"
+        );
+    }
+}
