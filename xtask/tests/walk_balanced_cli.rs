@@ -344,8 +344,8 @@ fn the_qp_set_walks_with_the_human_stride_and_no_fallback() {
     // of the knees' and ankles' reshaping: the walk uses the QP (no step falls back to
     // computed torque), plans within ±100 N·m, its stride time is the human's within 10 %
     // and every joint's RMS error against the human is within issue 10's 5° (the committed
-    // run over 6 s: 1.232 s against 1.226 s; RMS 3.6–4.7°).
-    let v = walk_6s("fixtures/walk/balanced_qp.json");
+    // run over 10 s: 1.202 s against 1.226 s; RMS 3.6–4.8°).
+    let v = walk_for("fixtures/walk/balanced_qp.json", "10");
     assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
     assert_eq!(v["allocation"], "whole-body QP (biped_sim::balance::wbc)");
     assert_eq!(v["fallback_steps"], 0);
@@ -368,12 +368,17 @@ fn the_qp_set_walks_with_the_human_stride_and_no_fallback() {
 
 /// A 6 s balanced walk of a committed set, its JSON summary.
 fn walk_6s(params: &str) -> serde_json::Value {
+    walk_for(params, "6")
+}
+
+/// A balanced walk of a committed set for `seconds`, its JSON summary.
+fn walk_for(params: &str, seconds: &str) -> serde_json::Value {
     let (code, out, err) = xtask(&[
         "walk",
         "--mode",
         "balanced",
         "--seconds",
-        "6",
+        seconds,
         "--params",
         params,
         "--json",
