@@ -14,13 +14,10 @@ use crate::walk::Args;
 
 pub use biped_sim::balance::TunedFile;
 
-/// Reads a tuned-parameter file.
+/// Reads a tuned-parameter file (`biped_sim::balance::read_tuned`: file, line and column
+/// in the message).
 pub fn read_tuned(path: &Path) -> Result<TunedFile> {
-    let f: TunedFile = cli::read_json(path, "")?;
-    f.params
-        .validate()
-        .map_err(|e| bad(format!("{}: {e}", path.display())))?;
-    Ok(f)
+    biped_sim::balance::read_tuned(path).map_err(bad)
 }
 
 /// `--tune-weights name=value,…`: overrides of the swarm's cost weights.

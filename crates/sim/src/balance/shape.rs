@@ -121,6 +121,11 @@ pub fn shape_offsets(
     let w0 = 2.0 * std::f64::consts::PI;
     for leg in 0..2 {
         let psi = phase - if leg == 0 { 0.0 } else { left_phase };
+        // The leg's fade weight (w, dw/dt, d²w/dt²), once per leg.
+        let weight = (!fade.is_none()).then(|| {
+            let (w, dw, ddw) = swing_fade_weight(psi, toe_off);
+            (w, dw / period_s, ddw / (period_s * period_s))
+        });
         for k in 0..3 {
             let j = 3 * leg + k;
             for n in 0..SHAPE_HARMONICS {
@@ -133,9 +138,7 @@ pub fn shape_offsets(
                 qd[j] += rate * (-a * s + b * c);
                 qdd[j] += -rate * rate * (a * c + b * s);
             }
-            if fade.kinds()[k] {
-                let (w, dw, ddw) = swing_fade_weight(psi, toe_off);
-                let (w1, w2) = (dw / period_s, ddw / (period_s * period_s));
+            if let (true, Some((w, w1, w2))) = (fade.kinds()[k], weight) {
                 qdd[j] = w2 * q[j] + 2.0 * w1 * qd[j] + w * qdd[j];
                 qd[j] = w1 * q[j] + w * qd[j];
                 q[j] *= w;

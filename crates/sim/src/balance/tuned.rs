@@ -60,7 +60,9 @@ pub fn parse_tuned(text: &str, origin: &str) -> Result<TunedFile, SimError> {
             format!("line {}, column {}: {e}", e.line(), e.column()),
         )
     })?;
-    f.params.validate()?;
+    f.params
+        .validate()
+        .map_err(|e| bad(origin, e.to_string()))?;
     Ok(f)
 }
 
@@ -136,21 +138,19 @@ mod tests {
             .join(name)
     }
 
+    /// The committed QP set replayed on `robot` (rubber ground, level, default settings).
+    fn qp_set_on(robot: &biped_model::Robot) -> Result<Walker, SimError> {
+        let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
+        let base = BalanceSettings::default();
+        tuned_walker(robot, GroundChoice::RubberSole, 0.0, &f, &fixture(""), base)
+    }
+
     #[test]
     fn the_committed_qp_set_replays_with_its_plan_qp_and_fade() {
         // fixtures/walk/balanced_qp.json names stride_plan.json, carries the QP's settings
         // and fades the knees' and ankles' reshaping (docs/walking.md items 18–19).
-        let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
         let robot = biped_model::Robot::default_robot().expect("robot");
-        let w = tuned_walker(
-            &robot,
-            GroundChoice::RubberSole,
-            0.0,
-            &f,
-            &fixture(""),
-            BalanceSettings::default(),
-        )
-        .expect("walker");
+        let w = qp_set_on(&robot).expect("walker");
         assert!(w.plan().is_some());
         assert!(w.settings.whole_body_qp.is_some());
         assert!(w.settings.shape_swing_fade.knee && w.settings.shape_swing_fade.ankle);
@@ -175,19 +175,11 @@ mod tests {
         // The default robot's plan on a robot with a 10 % heavier trunk needs tens of newtons
         // on its trunk (docs/walking.md item 17: 5 N / 44 N / 2.7 N·m RMS), over the 1 N of
         // plan_fits.
-        let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
         let mut robot = biped_model::Robot::default_robot().expect("robot");
-        robot.segments.trunk.mass_kg *= 1.1;
-        robot.total_mass_kg += robot.segments.trunk.mass_kg / 11.0;
-        let e = tuned_walker(
-            &robot,
-            GroundChoice::RubberSole,
-            0.0,
-            &f,
-            &fixture(""),
-            BalanceSettings::default(),
-        )
-        .expect_err("another robot");
+        let dm = 0.1 * robot.segments.trunk.mass_kg;
+        robot.segments.trunk.mass_kg += dm;
+        robot.total_mass_kg += dm;
+        let e = qp_set_on(&robot).expect_err("another robot");
         assert!(
             e.to_string().contains("plan this robot's stride first"),
             "{e}"
