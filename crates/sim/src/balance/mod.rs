@@ -38,7 +38,8 @@ pub use push::{PushProtocol, PushResult, push_moment, push_test};
 pub use record::BalanceRecorder;
 pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
 pub use setup::{
-    GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness, plan_fits,
+    GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness,
+    plan_check_level, plan_fits,
 };
 pub use shape::SwingFade;
 pub use summary::{BALANCED_JSON, STRIDE_PLAN_JSON, committed_params, embedded_plan, summary_json};

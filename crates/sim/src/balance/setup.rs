@@ -128,10 +128,29 @@ impl Walker {
     }
 }
 
-/// Whether `plan` is consistent for `walker`'s robot: its trunk force, recomputed on this
-/// robot's model, at most 1 N RMS (x, y) and 0.5 N·m (pitch). A plan made for another
-/// robot needs tens of newtons.
+/// `plan`'s consistency on `walker`'s robot, checked on level ground of the walker's
+/// contact law: a plan is the robot's stride on the level (its sphere forces are normal
+/// and tangential to a level floor), so the check must not depend on the slope the walker
+/// stands on — on a ±2° slope the same forces, read along the slope's normal, would leave
+/// m g sin 2° ≈ 20 N on the trunk of a robot the plan does fit.
+pub fn plan_check_level(
+    walker: &Walker,
+    plan: &crate::stride::StridePlan,
+) -> Result<crate::stride::PlanCheck, SimError> {
+    let c = &walker.plant.contact;
+    let level = ContactModel {
+        params: c.params,
+        ground: Ground::new(0.0, 0.0).map_err(|e| SimError::Contact(e.to_string()))?,
+        spheres: c.spheres,
+    };
+    Ok(plan.check(&walker.plant.model, &level))
+}
+
+/// Whether `plan` is consistent for `walker`'s robot ([`plan_check_level`]): its trunk
+/// force, recomputed on this robot's model, at most 1 N RMS (x, y) and 0.5 N·m (pitch). A
+/// plan made for another robot needs tens of newtons.
 pub fn plan_fits(walker: &Walker, plan: &crate::stride::StridePlan) -> bool {
-    let c = plan.check(&walker.plant.model, &walker.plant.contact);
-    c.base_residual_rms[0].max(c.base_residual_rms[1]) <= 1.0 && c.base_residual_rms[2] <= 0.5
+    plan_check_level(walker, plan).is_ok_and(|c| {
+        c.base_residual_rms[0].max(c.base_residual_rms[1]) <= 1.0 && c.base_residual_rms[2] <= 0.5
+    })
 }

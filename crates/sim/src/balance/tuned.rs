@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::balance::control::Walker;
 use crate::balance::params::{BalanceParams, BalanceSettings};
-use crate::balance::setup::{GroundChoice, balanced_walker, plan_fits};
+use crate::balance::setup::{GroundChoice, balanced_walker, plan_check_level, plan_fits};
 use crate::balance::shape::SwingFade;
 use crate::balance::wbc::WbcSettings;
 use crate::error::SimError;
@@ -113,7 +113,7 @@ pub fn tuned_walker(
     let path = dir.join(rel);
     let plan = read_plan_file(&path)?;
     if !plan_fits(&walker, &plan) {
-        let c = plan.check(&walker.plant.model, &walker.plant.contact);
+        let c = plan_check_level(&walker, &plan)?;
         return Err(bad(
             &path.display().to_string(),
             format!(
@@ -138,11 +138,44 @@ mod tests {
             .join(name)
     }
 
-    /// The committed QP set replayed on `robot` (rubber ground, level, default settings).
-    fn qp_set_on(robot: &biped_model::Robot) -> Result<Walker, SimError> {
+    /// The committed QP set replayed on `robot` (rubber ground, default settings) on a
+    /// ground inclined by `slope_deg`.
+    fn qp_set_on_slope(robot: &biped_model::Robot, slope_deg: f64) -> Result<Walker, SimError> {
         let f = read_tuned(&fixture("balanced_qp.json")).expect("file");
         let base = BalanceSettings::default();
-        tuned_walker(robot, GroundChoice::RubberSole, 0.0, &f, &fixture(""), base)
+        let slope = slope_deg.to_radians();
+        tuned_walker(
+            robot,
+            GroundChoice::RubberSole,
+            slope,
+            &f,
+            &fixture(""),
+            base,
+        )
+    }
+
+    fn qp_set_on(robot: &biped_model::Robot) -> Result<Walker, SimError> {
+        qp_set_on_slope(robot, 0.0)
+    }
+
+    #[test]
+    fn the_plan_fits_its_robot_on_a_slope_too() {
+        // A plan belongs to the robot, not to the ground's slope: read along a 2° slope's
+        // normal its level-ground forces would leave ≈ m g sin 2° ≈ 20 N on the trunk (the
+        // check once measured 25 N / 3 N / 16.1 N·m and re-planned), so the check is made on
+        // level ground and the QP set walks the slope on its own plan, as the robustness
+        // cases do.
+        let robot = biped_model::Robot::default_robot().expect("robot");
+        for slope in [-2.0, 2.0, 5.0] {
+            let w = qp_set_on_slope(&robot, slope).expect("fits on a slope");
+            let plan = w.plan().expect("plan");
+            let c = plan_check_level(&w, plan).expect("check");
+            assert!(
+                c.base_residual_rms[0] <= 1.0,
+                "{slope}: {:?}",
+                c.base_residual_rms
+            );
+        }
     }
 
     #[test]

@@ -1,0 +1,97 @@
+//! Study harness for push recovery (docs/walking.md): `push_probe PARAMS.json FORCE_N`
+//! replays a tuned set (its plan, QP and fade), pushes the trunk with FORCE_N for 0.1 s at
+//! the push test's moment and prints a trace every 20 ms: time, stance, hip speed, trunk
+//! pitch, COM ahead of the stance ankle, placement offset, joints, torques and saturation,
+//! foot loads and heel strikes, until a fall or 3 s after the push (`SECONDS`); `SLOPE_DEG` tilts the ground.
+use biped_sim::balance::{
+    BalanceSettings, BalanceStep, GroundChoice, Push, PushProtocol, RunOptions, StepObserver,
+    WalkerState, push_moment, read_tuned, run_balanced, tuned_walker,
+};
+use biped_sim::{Workspace, balance::Walker};
+
+struct Trace(f64);
+
+impl StepObserver for Trace {
+    fn on_step(&mut self, w: &Walker, s: &WalkerState, info: &BalanceStep, ws: &Workspace) {
+        let t = s.dyn_state.t;
+        if let Some(leg) = info.strike {
+            println!("t {t:5.3} strike {}", ["R", "L"][leg]);
+        }
+        if t + 1e-9 < self.0 {
+            return;
+        }
+        self.0 += 0.02;
+        let q = &s.dyn_state.q;
+        let com = biped_dyn::center_of_mass(&w.plant.model, &ws.data);
+        let ankle = ws.data.joint_pos_m[2 + 2 * s.stance][0];
+        let d = |v: f64| v.to_degrees();
+        let tau = info.alloc.tau;
+        println!(
+            "t {t:5.2} st {} xd {:5.2} p {:5.1} d {:5.2} pl {:5.1} | q {:6.1} {:6.1} {:6.1} {:6.1} {:6.1} {:6.1} | ref {:6.1} {:6.1} {:6.1} {:6.1} {:6.1} {:6.1} | tau {:4.0} {:4.0} {:4.0} {:4.0} {:4.0} {:4.0} sat {:02x} | Fn {:4.0} {:4.0}",
+            s.stance,
+            s.dyn_state.qd[0],
+            d(q[2]),
+            com[0] - ankle,
+            d(info.placement_rad),
+            d(q[3]),
+            d(q[4]),
+            d(q[5]),
+            d(q[6]),
+            d(q[7]),
+            d(q[8]),
+            d(info.q_ref[0]),
+            d(info.q_ref[1]),
+            d(info.q_ref[2]),
+            d(info.q_ref[3]),
+            d(info.q_ref[4]),
+            d(info.q_ref[5]),
+            tau[0],
+            tau[1],
+            tau[2],
+            tau[3],
+            tau[4],
+            tau[5],
+            info.alloc.saturated,
+            ws.contact.feet[0].normal_n,
+            ws.contact.feet[1].normal_n,
+        );
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let path = std::path::Path::new(args.get(1).ok_or("usage: push_probe PARAMS.json FORCE_N")?);
+    let force: f64 = args.get(2).ok_or("FORCE_N missing")?.parse()?;
+    let file = read_tuned(path)?;
+    let robot = biped_model::Robot::default_robot()?;
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    let w = tuned_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        std::env::var("SLOPE_DEG")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+            .to_radians(),
+        &file,
+        dir,
+        BalanceSettings::default(),
+    )?;
+    let proto = PushProtocol::default();
+    let snap = push_moment(&w, &w.params, &w.initial_state(0.2), &proto).ok_or("fell first")?;
+    let mut opts = RunOptions::plain(
+        std::env::var("SECONDS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(3.0),
+    );
+    opts.settle_s = 0.0;
+    opts.push = Some(Push {
+        start_s: snap.dyn_state.t,
+        duration_s: proto.duration_s,
+        force_n: force,
+    });
+    let run = run_balanced(&w, &snap, &opts, &mut Trace(snap.dyn_state.t));
+    println!("fall {:?} diverged {:?}", run.fall, run.diverged);
+    Ok(())
+}
