@@ -1,10 +1,15 @@
 //! Fall and divergence detection.
 //!
-//! A fall (issue 7): the trunk pitch q_UB beyond ±60°, or the hip centre y_UB below half of
-//! its standing height (the robot is sitting or lying). A numerical divergence: a
+//! A fall (issue 7): the trunk pitch q_UB beyond ±60°, or the hip centre's height above the
+//! ground below half of its standing height (the robot is sitting or lying). The height is
+//! the hip centre's distance from the ground plane (`Ground::height_above`), so that on a
+//! slope it is measured from the slope under the robot, not from y = 0: a downhill walk at
+//! −2° has descended 0.28 m after 8 m, and an absolute y_UB would call that a fall. A numerical divergence: a
 //! non-finite state or force, or a kinetic-energy runaway (reported by `biped-dyn`'s step),
 //! or a joint rate beyond a limit no motor reaches (here 200 rad/s by default, ≈ 1900 rpm,
 //! against the ≤ 10 rad/s of human gait).
+
+use biped_contact::Ground;
 
 use crate::error::SimError;
 
@@ -62,13 +67,14 @@ impl FallCriteria {
     }
 }
 
-/// `Some(reason)` if the configuration `q` (eq. 3.1 order) counts as fallen.
+/// `Some(reason)` if the configuration `q` (eq. 3.1 order) on `ground` counts as fallen.
 #[inline]
-pub fn detect_fall(c: &FallCriteria, q: &[f64; 9]) -> Option<FallReason> {
+pub fn detect_fall(c: &FallCriteria, q: &[f64; 9], ground: &Ground) -> Option<FallReason> {
+    let height = ground.height_above([q[0], q[1]]);
     if q[2].abs() > c.max_pitch_rad {
         Some(FallReason::TrunkPitch(q[2]))
-    } else if q[1] < c.min_hip_height_m {
-        Some(FallReason::HipHeight(q[1]))
+    } else if height < c.min_hip_height_m {
+        Some(FallReason::HipHeight(height))
     } else {
         None
     }
@@ -91,21 +97,37 @@ mod tests {
     fn fall_thresholds() {
         // Standing hip height 0.8 m → 0.4 m limit; pitch 60° = 1.0472 rad.
         let c = FallCriteria::for_standing_height(0.8);
+        let flat = Ground::flat();
         let mut q = [0.0; 9];
         q[1] = 0.79;
         q[2] = 1.04;
-        assert_eq!(detect_fall(&c, &q), None);
+        assert_eq!(detect_fall(&c, &q, &flat), None);
         q[2] = -1.05;
         assert!(matches!(
-            detect_fall(&c, &q),
+            detect_fall(&c, &q, &flat),
             Some(FallReason::TrunkPitch(_))
         ));
         q[2] = 0.0;
         q[1] = 0.39;
         assert!(matches!(
-            detect_fall(&c, &q),
+            detect_fall(&c, &q, &flat),
             Some(FallReason::HipHeight(_))
         ));
+        // On a −2° slope, 8 m on, the ground is 8 tan 2° = 0.2794 m below y = 0: a hip at
+        // y = 0.39 stands 0.39 + 0.2794 = 0.669 m above the ground along the vertical,
+        // (0.39 + 0.2794) cos 2° = 0.6690 m from the plane — walking, not fallen; at
+        // y = −0.2 it is (−0.2 + 0.2794) cos 2° = 0.0794 m from it — fallen.
+        let down = Ground::new(0.0, (-2f64).to_radians()).expect("slope");
+        q[0] = 8.0;
+        assert_eq!(detect_fall(&c, &q, &down), None);
+        q[1] = -0.2;
+        match detect_fall(&c, &q, &down) {
+            Some(FallReason::HipHeight(h)) => {
+                let want = (-0.2 + 8.0 * 2f64.to_radians().tan()) * 2f64.to_radians().cos();
+                assert!((h - want).abs() < 1e-12, "{h} vs {want}");
+            }
+            other => panic!("expected a hip-height fall, got {other:?}"),
+        }
         let mut qd = [0.0; 9];
         qd[0] = 1e6; // trunk translation is not a joint rate
         assert!(!joint_rate_runaway(&qd, 200.0));

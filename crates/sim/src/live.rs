@@ -133,7 +133,11 @@ impl<'a, O: Observer> Live<'a, O> {
                 self.outcome.stats.add(&self.state, &info);
                 self.obs.on_step(&self.state, &info, &self.ws, gains, slot);
                 if self.outcome.fall.is_none()
-                    && let Some(r) = detect_fall(&self.plant.fall, &self.state.dyn_state.q)
+                    && let Some(r) = detect_fall(
+                        &self.plant.fall,
+                        &self.state.dyn_state.q,
+                        &self.plant.contact.ground,
+                    )
                 {
                     self.outcome.fall = Some((self.state.dyn_state.t, r));
                     if self.stop_on_fall {

@@ -58,7 +58,7 @@ pub fn rollout(
             Ok(info) => sum += info.loss_sample,
             Err(_) => return Rollout::Diverged,
         }
-        if detect_fall(&plant.fall, &s.dyn_state.q).is_some() {
+        if detect_fall(&plant.fall, &s.dyn_state.q, &plant.contact.ground).is_some() {
             return Rollout::Fell;
         }
     }

@@ -187,7 +187,11 @@ pub fn run_balanced_with<O: StepObserver>(
             m.pitch_range.1 = m.pitch_range.1.max(st.q[2]);
         }
         obs.on_step(walker, &s, &info, ws);
-        if let Some(r) = detect_fall(&walker.plant.fall, &s.dyn_state.q) {
+        if let Some(r) = detect_fall(
+            &walker.plant.fall,
+            &s.dyn_state.q,
+            &walker.plant.contact.ground,
+        ) {
             out.fall = Some((s.dyn_state.t, r));
             break;
         }
