@@ -92,6 +92,11 @@ pub struct Args {
     /// Balanced mode: find the largest survived 0.1 s pushes at mid-stance, both ways.
     #[arg(long)]
     pub push_test: bool,
+    /// Balanced mode: repeat the push test at this many successive right mid-stances (1–50)
+    /// and report each, the smallest and the median (one moment is one sample: the survived
+    /// push varies from stride to stride)
+    #[arg(long)]
+    pub push_scan: Option<usize>,
     /// Balanced mode: run the robustness cases and print their table.
     #[arg(long)]
     pub robustness: bool,
@@ -175,6 +180,7 @@ impl Args {
             noise_deg: 0.0,
             torque_limit_nm: "100".into(),
             push_test: false,
+            push_scan: None,
             robustness: false,
             motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
             pso_study: None,

@@ -14,7 +14,7 @@ use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
 use biped_sim::balance::{
     BalanceRecorder, BalanceRun, GroundChoice, PushProtocol, PushResult, Quiet, RunOptions,
-    TuneConfig, Walker, push_test, run_balanced, tune,
+    TuneConfig, Walker, push_scan, push_test, run_balanced, tune,
 };
 use serde_json::{Value, json};
 
@@ -126,6 +126,8 @@ pub struct BalancedRun {
     pub table: Option<biped_gait::Table>,
     /// Push test result.
     pub push: Option<PushResult>,
+    /// The push test at successive mid-stances (`--push-scan`), when asked and reached.
+    pub scan: Option<biped_sim::balance::PushScan>,
     /// Wall time of the walk, s.
     pub wall_s: f64,
     /// The commanded torques against the chosen motor.
@@ -134,6 +136,13 @@ pub struct BalancedRun {
 
 /// Runs the walk (and the push test when asked).
 pub fn simulate(args: &Args, record: bool) -> Result<BalancedRun> {
+    if let Some(n) = args.push_scan
+        && !(1..=50).contains(&n)
+    {
+        return Err(bad(format!(
+            "--push-scan {n}: the number of mid-stances to push at must be 1–50"
+        )));
+    }
     let setup = setup(args)?;
     let w = &setup.walker;
     let start = w.initial_state(0.2);
@@ -173,11 +182,15 @@ pub fn simulate(args: &Args, record: bool) -> Result<BalancedRun> {
     } else {
         None
     };
+    let scan = args
+        .push_scan
+        .and_then(|n| push_scan(w, &w.params, &start, &PushProtocol::default(), n));
     Ok(BalancedRun {
         setup,
         run,
         table,
         push,
+        scan,
         wall_s,
         motor,
     })
@@ -194,7 +207,36 @@ pub fn summary(b: &BalancedRun) -> Value {
         b.wall_s,
     );
     v["motor_check"] = b.motor.clone();
+    if let Some(sc) = &b.scan {
+        v["push_scan"] = scan_json(sc);
+    }
     v
+}
+
+/// `--push-scan`'s summary for a report cell: smallest / median forward | backward, N·s.
+pub fn scan_cell(sc: &biped_sim::balance::PushScan) -> String {
+    format!(
+        "{:.0} / {:.0} | {:.0} / {:.0}",
+        sc.min_ns[0], sc.median_ns[0], sc.min_ns[1], sc.median_ns[1]
+    )
+}
+
+/// Moments `reproduce` pushes at (`--push-scan`).
+pub const REPRODUCE_SCAN: usize = 8;
+
+/// `--push-scan`'s result: every moment, the smallest and the median each way.
+fn scan_json(sc: &biped_sim::balance::PushScan) -> Value {
+    let moments: Vec<Value> = sc
+        .moments
+        .iter()
+        .map(|r| json!({"push_time_s": r.push_time_s, "forward_Ns": r.forward_ns, "backward_Ns": r.backward_ns}))
+        .collect();
+    json!({
+        "protocol": "the push test (0.1 s on the trunk COM, survived = 5 s walking after) at successive right mid-stances from 5 s on",
+        "moments": moments,
+        "min_Ns": {"forward": sc.min_ns[0], "backward": sc.min_ns[1]},
+        "median_Ns": {"forward": sc.median_ns[0], "backward": sc.median_ns[1]},
+    })
 }
 
 /// Writes the series and figures with stem `stem`.
@@ -286,6 +328,25 @@ pub fn run(args: &Args) -> Result<()> {
             b.wall_s
         );
         println!("RMS tracking error (deg): {}", s["rms_deg"]);
+        if let Some(p) = &b.push {
+            println!(
+                "push test: survived {:.1} N·s forward, {:.1} N·s backward (0.1 s at {:.2} s)",
+                p.forward_ns, p.backward_ns, p.push_time_s
+            );
+        }
+        if let Some(sc) = &b.scan {
+            println!("| push at (s) | forward (N·s) | backward (N·s) |\n|---|---|---|");
+            for r in &sc.moments {
+                println!(
+                    "| {:.2} | {:.1} | {:.1} |",
+                    r.push_time_s, r.forward_ns, r.backward_ns
+                );
+            }
+            println!(
+                "| smallest / median | {:.1} / {:.1} | {:.1} / {:.1} |",
+                sc.min_ns[0], sc.median_ns[0], sc.min_ns[1], sc.median_ns[1]
+            );
+        }
     }
     Ok(())
 }

@@ -17,6 +17,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let mut a = Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
     a.record_every = 50;
     a.push_test = !quick;
+    a.push_scan = (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN);
     let main = simulate(&a, true)?;
     write_outputs(&main, &dir, "walk_balanced")?;
     rep.summary("walk_balanced", summary(&main));
@@ -109,6 +110,17 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
             "—",
             format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
             "SIMBICON on this robot (MuJoCo): 47 / 36",
+        );
+    }
+    if let Some(sc) = &main.scan {
+        s.row(
+            format!(
+                "balanced: pushes at {} successive mid-stances, smallest / median, forward | backward (N·s)",
+                sc.moments.len()
+            ),
+            "≥ 50 (issue 10's aim)",
+            crate::walk_balanced::scan_cell(sc),
+            "one moment is one sample of a quantity that varies stride to stride (docs/walking.md item 20)",
         );
     }
     let mc = &main.motor;

@@ -202,6 +202,7 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
     a.params = Some(cli::fixture(cw.set));
     a.record_every = 50;
     a.push_test = !quick;
+    a.push_scan = (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN);
     let main = simulate(&a, true)?;
     write_outputs(&main, &rep.out.clone(), cw.prefix)?;
     let sm = summary(&main);
@@ -212,6 +213,7 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
         let mut b = a.clone();
         b.seconds = 60.0;
         b.push_test = false;
+        b.push_scan = None;
         b.record_every = 1000;
         let r = simulate(&b, false)?;
         rep.summary(&format!("{}_60s", cw.prefix), summary(&r));
@@ -255,6 +257,17 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
             "≥ 50 (aim)",
             format!("{:.0} / {:.0}", p.forward_ns, p.backward_ns),
             "0.1 s at mid-stance",
+        );
+    }
+    if let Some(sc) = &main.scan {
+        s.row(
+            format!(
+                "{l}: pushes at {} successive mid-stances, smallest / median, forward | backward (N·s)",
+                sc.moments.len()
+            ),
+            "≥ 50 (aim)",
+            crate::walk_balanced::scan_cell(sc),
+            "docs/walking.md item 20",
         );
     }
     if let Some(r) = &long {

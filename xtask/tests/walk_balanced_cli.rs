@@ -62,6 +62,12 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         &["walk", "--mode", "balanced", "--torque-limit-nm", "0"],
         "torque_limit_nm",
     );
+    for n in ["0", "51"] {
+        assert_bad(
+            &["walk", "--mode", "balanced", "--push-scan", n],
+            "--push-scan",
+        );
+    }
     assert_bad(
         &["walk", "--mode", "balanced", "--tune-pushes-n", "200,1e9"],
         "--tune-pushes-n",

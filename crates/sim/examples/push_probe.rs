@@ -1,8 +1,9 @@
-//! Study harness for push recovery (docs/walking.md): `push_probe PARAMS.json FORCE_N`
+//! Study harness for push recovery (docs/walking.md): `push_probe PARAMS.json FORCE_N|scan`
 //! replays a tuned set (its plan, QP and fade), pushes the trunk with FORCE_N for 0.1 s at
 //! the push test's moment and prints a trace every 20 ms: time, stance, hip speed, trunk
 //! pitch, COM ahead of the stance ankle, placement offset, joints, torques and saturation,
-//! foot loads and heel strikes, until a fall or 3 s after the push (`SECONDS`); `SLOPE_DEG` tilts the ground.
+//! foot loads and heel strikes, until a fall or 3 s after the push; `scan` runs the push
+//! test at eight successive right mid-stances instead and prints each and the minimum (`SECONDS`); `SLOPE_DEG` tilts the ground.
 use biped_sim::balance::{
     BalanceSettings, BalanceStep, GroundChoice, Push, PushProtocol, RunOptions, StepObserver,
     WalkerState, push_moment, read_tuned, run_balanced, tuned_walker,
@@ -61,7 +62,6 @@ impl StepObserver for Trace {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let path = std::path::Path::new(args.get(1).ok_or("usage: push_probe PARAMS.json FORCE_N")?);
-    let force: f64 = args.get(2).ok_or("FORCE_N missing")?.parse()?;
     let file = read_tuned(path)?;
     let robot = biped_model::Robot::default_robot()?;
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
@@ -77,6 +77,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         dir,
         BalanceSettings::default(),
     )?;
+    if args.get(2).map(String::as_str) == Some("scan") {
+        let sc = biped_sim::balance::push_scan(
+            &w,
+            &w.params,
+            &w.initial_state(0.2),
+            &PushProtocol::default(),
+            8,
+        )
+        .ok_or("fell before the first push moment")?;
+        for r in &sc.moments {
+            println!(
+                "t {:6.2}  forward {:5.1}  backward {:5.1} N s",
+                r.push_time_s, r.forward_ns, r.backward_ns
+            );
+        }
+        println!(
+            "min {:5.1} / {:5.1}  median {:5.1} / {:5.1}",
+            sc.min_ns[0], sc.min_ns[1], sc.median_ns[0], sc.median_ns[1]
+        );
+        return Ok(());
+    }
+    let force: f64 = args
+        .get(2)
+        .ok_or("FORCE_N or scan missing")?
+        .parse()
+        .map_err(|_| "FORCE_N: a number of newtons, or `scan`")?;
     let proto = PushProtocol::default();
     let snap = push_moment(&w, &w.params, &w.initial_state(0.2), &proto).ok_or("fell first")?;
     let mut opts = RunOptions::plain(

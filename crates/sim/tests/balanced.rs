@@ -196,3 +196,51 @@ fn bad_parameters_are_refused_with_their_name() {
         .expect_err("zero limit");
     assert!(e.to_string().contains("ankle_r"), "{e}");
 }
+
+#[test]
+fn the_push_scan_tests_successive_strides_the_same_for_any_thread_count() {
+    use biped_sim::balance::{PushProtocol, push_scan, push_test};
+    let w = walker(committed());
+    let start = w.initial_state(0.2);
+    // A cheaper protocol than the default (2 s hold, 20 N steps) keeps the test short; the
+    // properties do not depend on it.
+    let p = PushProtocol {
+        hold_s: 2.0,
+        tol_n: 20.0,
+        max_n: 1000.0,
+        ..PushProtocol::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| push_scan(&w, &w.params, &start, &p, 3).expect("moments reached"))
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a, b, "the scan depends on the thread count");
+    assert_eq!(a.moments.len(), 3);
+    // The first moment is the single push test's (the same protocol, the same snapshot).
+    let single = push_test(&w, &w.params, &start, &p).expect("moment");
+    assert_eq!(a.moments[0], single);
+    // One moment per right stance: successive moments one stride apart (the robot's stride
+    // here is 0.94 s against the reference's 1.226 s; half to one and a half of the
+    // reference's stride brackets it).
+    let period = w.stride_time_s();
+    for pair in a.moments.windows(2) {
+        let dt = pair[1].push_time_s - pair[0].push_time_s;
+        assert!(dt > 0.5 * period && dt < 1.5 * period, "{dt} s apart");
+    }
+    assert!(a.moments[0].push_time_s >= p.after_s);
+    // Summary: the minimum is one of the moments', the median lies between min and max.
+    for k in 0..2 {
+        let v: Vec<f64> = a
+            .moments
+            .iter()
+            .map(|r| [r.forward_ns, r.backward_ns][k])
+            .collect();
+        let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(v.contains(&a.min_ns[k]));
+        assert!(a.min_ns[k] <= a.median_ns[k] && a.median_ns[k] <= max);
+    }
+}

@@ -34,7 +34,7 @@ pub mod wbc_sets;
 pub use alloc::{AllocInput, AllocOutput, allocate_torques};
 pub use control::{BalanceStep, External, Walker, WalkerState};
 pub use params::{BalanceParams, BalanceSettings, NPARAM, PARAM_BOUNDS, PARAM_NAMES};
-pub use push::{PushProtocol, PushResult, push_moment, push_test};
+pub use push::{PushProtocol, PushResult, PushScan, push_moment, push_scan, push_test};
 pub use record::BalanceRecorder;
 pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
 pub use setup::{
