@@ -112,6 +112,10 @@ pub struct Args {
     /// particle's recovery on, from the second snapshot (default "200,-200").
     #[arg(long, default_value = "200,-200", allow_hyphen_values = true)]
     pub tune_pushes_n: String,
+    /// Balanced mode, with --tune: apply those pushes at the push test's moment (the first
+    /// right mid-stance after one window) instead of at the second snapshot
+    #[arg(long)]
+    pub tune_pushes_mid_stance: bool,
     /// Balanced mode: track this planned stride (a `stride_plan.json` written by
     /// `--plan-stride --out DIR`) instead of the scaled human reference itself.
     #[arg(long)]
@@ -185,6 +189,7 @@ impl Args {
             motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
             pso_study: None,
             tune_pushes_n: "200,-200".into(),
+            tune_pushes_mid_stance: false,
             plan: None,
             plan_stride: false,
             planned_force_share: None,

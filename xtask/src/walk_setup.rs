@@ -227,6 +227,9 @@ pub fn setup(args: &Args) -> Result<Setup> {
     if args.tune_weights.is_some() && !args.tune {
         return Err(bad("--tune-weights needs --tune"));
     }
+    if args.tune_pushes_mid_stance && !args.tune {
+        return Err(bad("--tune-pushes-mid-stance needs --tune"));
+    }
     if args.tune_window_s.is_some() && !args.tune {
         return Err(bad("--tune-window-s needs --tune"));
     }
@@ -251,6 +254,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
             cfg.free = (0..biped_sim::balance::NPARAM).map(|i| i < n).collect();
         }
         cfg.pushes_n = tune_pushes;
+        cfg.pushes_at_mid_stance = args.tune_pushes_mid_stance;
         if let Some(list) = &args.tune_weights {
             set_tune_weights(&mut cfg, list)?;
         }
@@ -281,7 +285,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
         bar.finish_and_clear();
         s.walker = s.walker.with_params(out.params)?;
         s.params_source = format!(
-            "--tune{}{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N, seed {}, cost {:.4}, {:.1} s wall",
+            "--tune{}{}: {} particles × {} iterations, {} s windows from 2 snapshots and pushes {:?} N{}, seed {}, cost {:.4}, {:.1} s wall",
             if args.tune_robust {
                 " --tune-robust (also ±2° slopes, trunk mass ±20 %)"
             } else {
@@ -295,6 +299,11 @@ pub fn setup(args: &Args) -> Result<Setup> {
             cfg.iterations,
             cfg.window_s,
             cfg.pushes_n,
+            if cfg.pushes_at_mid_stance {
+                " at the first right mid-stance after one window"
+            } else {
+                ""
+            },
             cfg.seed,
             out.cost,
             t0.elapsed().as_secs_f64()

@@ -19,8 +19,10 @@
 //!
 //! The snapshots: the start state, and the state the warm start reaches after one window
 //! (so a particle is judged on starting and on walking on); optionally the second snapshot
-//! again with each of `pushes_n` applied for 0.1 s (recovery). A particle's cost is the mean
-//! over these scenarios.
+//! again with each of `pushes_n` applied for 0.1 s (recovery) — or, with
+//! `pushes_at_mid_stance`, the push test's moment after one window (the COM passing over the
+//! right ankle, [`crate::balance::push`]), so that the swarm judges the recovery the push
+//! test measures. A particle's cost is the mean over these scenarios.
 
 use rayon::prelude::*;
 
@@ -53,6 +55,9 @@ pub struct TuneConfig {
     /// Horizontal pushes (N, 0.1 s at the window start) also rolled out from the second
     /// snapshot, so that the swarm also judges recovery (empty: none).
     pub pushes_n: Vec<f64>,
+    /// Push at the push test's moment (the first right mid-stance after one window, reached
+    /// by the warm start) instead of at the second snapshot.
+    pub pushes_at_mid_stance: bool,
     /// The swarm's preset (default: Clerc–Kennedy constriction; see docs/pso.md).
     pub variant: biped_pso::Variant,
     /// Which parameters the swarm moves (in [`crate::balance::PARAM_NAMES`] order; the
@@ -78,6 +83,7 @@ impl TuneConfig {
             start: BalanceParams::default(),
             phase0: 0.2,
             pushes_n: vec![200.0, -200.0],
+            pushes_at_mid_stance: false,
             variant: biped_pso::Variant::Constriction,
             free: Vec::new(),
         }
@@ -254,9 +260,18 @@ pub fn tune_on<F: FnMut(usize, f64)>(
     let walkers: Vec<&Walker> = std::iter::once(walker).chain(others.iter()).collect();
     let mut scen: Vec<(usize, WalkerState, Option<f64>)> =
         snaps.iter().map(|s| (0, *s, None)).collect();
-    if let Some(last) = snaps.last() {
+    let push_snap = if cfg.pushes_at_mid_stance {
+        let proto = crate::balance::push::PushProtocol {
+            after_s: first.dyn_state.t + cfg.window_s,
+            ..Default::default()
+        };
+        crate::balance::push::push_moment(walker, &cfg.start, &first, &proto)
+    } else {
+        snaps.last().copied()
+    };
+    if let Some(snap) = push_snap {
         for &f in &cfg.pushes_n {
-            scen.push((0, *last, Some(f)));
+            scen.push((0, snap, Some(f)));
         }
     }
     for (k, w) in others.iter().enumerate() {
