@@ -92,6 +92,10 @@ pub struct Args {
     /// Balanced mode: find the largest survived 0.1 s pushes at mid-stance, both ways.
     #[arg(long)]
     pub push_test: bool,
+    /// Balanced mode, whole-body QP: bound each joint torque's change to this many N·m per
+    /// millisecond (a motor's torque bandwidth; default: the parameter file's, none)
+    #[arg(long)]
+    pub qp_torque_rate: Option<f64>,
     /// Balanced mode: repeat the push test at this many successive right mid-stances (1–50)
     /// and report each, the smallest and the median (one moment is one sample: the survived
     /// push varies from stride to stride)
@@ -184,6 +188,7 @@ impl Args {
             noise_deg: 0.0,
             torque_limit_nm: "100".into(),
             push_test: false,
+            qp_torque_rate: None,
             push_scan: None,
             robustness: false,
             motor: crate::walk_balanced::DEFAULT_MOTOR.into(),

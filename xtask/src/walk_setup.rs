@@ -165,6 +165,22 @@ pub fn setup(args: &Args) -> Result<Setup> {
     if args.whole_body_qp && wbc.is_none() {
         wbc = Some(biped_sim::balance::WbcSettings::default());
     }
+    if let Some(r) = args.qp_torque_rate {
+        if !(r.is_finite() && (0.1..=1e4).contains(&r)) {
+            return Err(bad(format!(
+                "--qp-torque-rate {r}: the torque rate bound must be 0.1–10000 N·m per ms"
+            )));
+        }
+        match wbc.as_mut() {
+            Some(w) => w.torque_rate_nm_per_ms = Some(r),
+            None => {
+                return Err(bad(
+                    "--qp-torque-rate: needs the whole-body QP (--whole-body-qp, or a --params \
+                     file with whole_body_qp settings such as fixtures/walk/balanced_qp.json)",
+                ));
+            }
+        }
+    }
     settings.whole_body_qp = wbc;
     if let Some(list) = &args.shape_swing_fade {
         settings.shape_swing_fade = parse_swing_fade(list)?;

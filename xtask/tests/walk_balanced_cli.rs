@@ -62,6 +62,22 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         &["walk", "--mode", "balanced", "--torque-limit-nm", "0"],
         "torque_limit_nm",
     );
+    // The rate bound needs the whole-body QP, and a positive rate.
+    assert_bad(
+        &["walk", "--mode", "balanced", "--qp-torque-rate", "20"],
+        "--qp-torque-rate",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--whole-body-qp",
+            "--qp-torque-rate",
+            "0",
+        ],
+        "--qp-torque-rate",
+    );
     for n in ["0", "51"] {
         assert_bad(
             &["walk", "--mode", "balanced", "--push-scan", n],

@@ -49,6 +49,9 @@ pub struct AllocOutput {
     pub demand: [f64; 6],
     /// Bit j set: joint j was held at its limit.
     pub saturated: u8,
+    /// Bit j set: joint j was held at its torque-rate bound (whole-body QP with
+    /// `torque_rate_nm_per_ms`), within its limit.
+    pub rate_limited: u8,
     /// Whether the trunk pitch had to be freed (stance hip saturated).
     pub pitch_freed: bool,
     /// Whether the linear system was singular (torques then zero).

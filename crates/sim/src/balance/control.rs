@@ -238,6 +238,8 @@ impl Walker {
                 .filter(|_| !s.steps.is_multiple_of(u64::from(w.every_steps)))
         });
         let mut wbc_info = (0u8, [0.0; 8]);
+        let s_held = s.held;
+        let dt = plant.dt();
         // The trailing foot is loaded in the reference until its toe-off.
         let gait = GaitPhase {
             stance,
@@ -326,6 +328,11 @@ impl Walker {
                     landing,
                     f_ref,
                     limit,
+                    // The rate bound from the last solve's torques, r · (every_steps · dt).
+                    prev: wset.torque_rate_nm_per_ms.and_then(|r| {
+                        let per_solve_ms = f64::from(wset.every_steps) * dt * 1e3;
+                        s_held.map(|h| (h.tau, r * per_solve_ms))
+                    }),
                 };
                 // The QP's buffers only on the steps that solve it (off the heap).
                 let mut qp = DenseQp::default();

@@ -73,6 +73,8 @@ pub struct BalanceMetrics {
     pub(crate) over: [u64; NJOINT],
     pub(crate) demand_over: [u64; NJOINT],
     pub(crate) at_limit: [u64; NJOINT],
+    /// Steps each joint was held at its torque-rate bound.
+    pub(crate) rate_limited: [u64; NJOINT],
     /// Trunk pitch extremes (min, max), rad.
     pub pitch_range: (f64, f64),
     /// Largest |pitch − pitch_ref|, rad.
@@ -88,15 +90,49 @@ pub struct BalanceMetrics {
     /// Steps whose allocation fell back (a singular computed-torque system, or a
     /// whole-body QP without a solution, then computed torque).
     pub fallback_steps: u64,
-    /// Sum of the squared step-to-step changes of the commanded torques, (N·m)².
+    /// Sum of the squared changes of the commanded torques over one window of
+    /// [`change_window_steps`] steps (≈ 1 ms), (N·m)².
     pub(crate) sum_dtau2: [f64; NJOINT],
-    /// The previous step's commanded torques.
-    pub(crate) last_tau: Option<[f64; NJOINT]>,
+    /// Largest change over one window, N·m.
+    pub(crate) max_dtau: [f64; NJOINT],
+    /// Changes counted.
+    pub(crate) dtau_n: u64,
+    /// The last commanded torques (ring of [`TAU_RING`] steps).
+    pub(crate) tau_ring: [[f64; NJOINT]; TAU_RING],
+    /// Steps pushed into the ring.
+    pub(crate) tau_pushed: u64,
     /// Integration step, s.
     pub(crate) dt_s: f64,
 }
 
+/// Length of the ring of past torques: the longest window of the torque-change measure.
+pub(crate) const TAU_RING: usize = 16;
+
+/// Steps in the torque-change window: 1 ms, at least one step, at most the ring.
+pub(crate) fn change_window_steps(dt_s: f64) -> usize {
+    ((1e-3 / dt_s).round() as usize).clamp(1, TAU_RING)
+}
+
 impl BalanceMetrics {
+    /// Counts the commanded torques of one step in the torque-change measure: the change
+    /// from the torques one window (≈ 1 ms) earlier, so that torques held between the
+    /// solves of a 1 kHz controller count their real step once per millisecond.
+    pub(crate) fn push_torques(&mut self, tau: &[f64; NJOINT]) {
+        let w = change_window_steps(self.dt_s);
+        let k = self.tau_pushed as usize;
+        if k >= w {
+            let old = self.tau_ring[(k - w) % TAU_RING];
+            for j in 0..NJOINT {
+                let d = tau[j] - old[j];
+                self.sum_dtau2[j] += d * d;
+                self.max_dtau[j] = self.max_dtau[j].max(d.abs());
+            }
+            self.dtau_n += 1;
+        }
+        self.tau_ring[k % TAU_RING] = *tau;
+        self.tau_pushed += 1;
+    }
+
     fn frac(&self, c: &[u64; NJOINT]) -> [f64; NJOINT] {
         c.map(|v| {
             if self.n == 0 {
@@ -142,16 +178,30 @@ impl BalanceMetrics {
         self.frac(&self.at_limit)
     }
 
-    /// RMS of the commanded torque's change per millisecond, N·m/ms (a measure of
-    /// chatter: a smooth 100 N·m swing over 0.1 s is 1 N·m/ms).
+    /// Share of steps each joint was held at its torque-rate bound.
+    pub fn rate_limited_fraction(&self) -> [f64; NJOINT] {
+        self.frac(&self.rate_limited)
+    }
+
+    /// RMS of the commanded torque's change over one millisecond, N·m/ms (a measure of
+    /// chatter: a smooth 100 N·m swing over 0.1 s is 1 N·m/ms; torques held between the
+    /// solves of a 1 kHz controller count their step once per millisecond).
     pub fn torque_change_rms_nm_per_ms(&self) -> [f64; NJOINT] {
+        let scale = 1e-3 / (change_window_steps(self.dt_s) as f64 * self.dt_s);
         self.sum_dtau2.map(|s| {
-            if self.n < 2 || self.dt_s <= 0.0 {
+            if self.dtau_n == 0 || self.dt_s <= 0.0 {
                 0.0
             } else {
-                (s / (self.n - 1) as f64).sqrt() * (1e-3 / self.dt_s)
+                (s / self.dtau_n as f64).sqrt() * scale
             }
         })
+    }
+
+    /// Largest change of the commanded torque over one millisecond, N·m/ms.
+    pub fn torque_change_max_nm_per_ms(&self) -> [f64; NJOINT] {
+        let scale = 1e-3 / (change_window_steps(self.dt_s) as f64 * self.dt_s);
+        self.max_dtau
+            .map(|m| if self.dt_s > 0.0 { m * scale } else { 0.0 })
     }
 
     /// Mean loss sample.
@@ -274,5 +324,46 @@ impl RunOptions {
             noise_rad: 0.0,
             seed: 0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metrics(dt_s: f64) -> BalanceMetrics {
+        BalanceMetrics {
+            dt_s,
+            ..BalanceMetrics::default()
+        }
+    }
+
+    #[test]
+    fn torque_change_counts_a_held_step_once_per_millisecond() {
+        // A 1 kHz controller at 0.1 ms steps: the torque holds for 10 steps and then steps
+        // by 7 N·m. Its change over every 1 ms window is exactly 7 N·m: RMS and max 7 N·m/ms
+        // (the per-step measure scaled by 10 would read 7 √10 = 22.1).
+        let mut m = metrics(1e-4);
+        for k in 0..1000 {
+            let v = 7.0 * (k / 10) as f64;
+            m.push_torques(&[v; NJOINT]);
+        }
+        for j in 0..NJOINT {
+            assert!((m.torque_change_rms_nm_per_ms()[j] - 7.0).abs() < 1e-9);
+            assert!((m.torque_change_max_nm_per_ms()[j] - 7.0).abs() < 1e-9);
+        }
+        // A smooth ramp of 0.3 N·m per step is 3 N·m per ms both ways; at 1 ms steps the
+        // window is one step.
+        let mut m = metrics(1e-4);
+        for k in 0..100 {
+            m.push_torques(&[0.3 * k as f64; NJOINT]);
+        }
+        assert!((m.torque_change_rms_nm_per_ms()[0] - 3.0).abs() < 1e-9);
+        let mut m = metrics(1e-3);
+        for k in 0..100 {
+            m.push_torques(&[0.3 * k as f64; NJOINT]);
+        }
+        assert!((m.torque_change_max_nm_per_ms()[0] - 0.3).abs() < 1e-9);
+        assert_eq!(metrics(1e-4).torque_change_rms_nm_per_ms(), [0.0; NJOINT]);
     }
 }

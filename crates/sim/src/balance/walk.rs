@@ -170,16 +170,14 @@ pub fn run_balanced_with<O: StepObserver>(
                 if info.alloc.saturated & (1 << j) != 0 {
                     m.at_limit[j] += 1;
                 }
+                if info.alloc.rate_limited & (1 << j) != 0 {
+                    m.rate_limited[j] += 1;
+                }
                 m.positive_work_j += (tau * st.qd[3 + j]).max(0.0) * h;
             }
             m.sum_loss += e2.sqrt() + 0.1 * ed2.sqrt();
             m.fallback_steps += u64::from(info.alloc.singular);
-            if let Some(last) = m.last_tau {
-                for j in 0..NJOINT {
-                    m.sum_dtau2[j] += (info.alloc.tau[j] - last[j]).powi(2);
-                }
-            }
-            m.last_tau = Some(info.alloc.tau);
+            m.push_torques(&info.alloc.tau);
             let pe = pr - st.q[2];
             m.sum_pitch_e2 += pe * pe;
             m.max_pitch_dev = m.max_pitch_dev.max(pe.abs());

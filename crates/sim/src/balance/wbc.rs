@@ -78,6 +78,11 @@ pub struct WbcSettings {
     /// The QP runs every this many integration steps and its torques are held in between
     /// (10 at 0.1 ms: a 1 kHz controller, as on a real robot; 1: every step).
     pub every_steps: u32,
+    /// Largest change of a joint's torque from one solve to the next, per millisecond
+    /// (N·m/ms; none: only the ±limit bounds). A motor's current loop cannot step its torque
+    /// at once; the bound keeps the commanded torque within that bandwidth by construction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_rate_nm_per_ms: Option<f64>,
 }
 
 impl Default for WbcSettings {
@@ -98,6 +103,7 @@ impl Default for WbcSettings {
             flat_from: 0.05,
             flat_to: 0.4,
             every_steps: 10,
+            torque_rate_nm_per_ms: None,
         }
     }
 }
@@ -121,6 +127,12 @@ impl WbcSettings {
             ("wbc.flat_from", self.flat_from, 0.0, 1.0),
             ("wbc.flat_to", self.flat_to, 0.0, 1.0),
             ("wbc.every_steps", f64::from(self.every_steps), 1.0, 1000.0),
+            (
+                "wbc.torque_rate_nm_per_ms",
+                self.torque_rate_nm_per_ms.unwrap_or(1.0),
+                0.1,
+                1e4,
+            ),
         ] {
             if !(v >= lo && v <= hi) {
                 return Err(SimError::BadSetting {
@@ -148,6 +160,9 @@ pub struct WbcTask {
     pub f_ref: [f64; 8],
     /// Torque limit per joint, N·m.
     pub limit: [f64; 6],
+    /// The previous solve's torques and the largest change allowed from them, N·m (a
+    /// torque-rate limit; none: only ±limit).
+    pub prev: Option<([f64; 6], f64)>,
 }
 
 /// Result: the allocation as [`allocate_torques`](crate::balance::allocate_torques)
@@ -158,6 +173,21 @@ pub struct WbcOutput {
     pub alloc: AllocOutput,
     /// Planned (f_n, f_t) of each sphere (zero unless engaged), N.
     pub force: [f64; 8],
+}
+
+/// The torque bounds of a solve: ±limit, narrowed to the previous torques ± the largest
+/// change when a rate limit is set (within ±limit).
+fn bounds(task: &WbcTask) -> ([f64; 6], [f64; 6]) {
+    let mut lo = task.limit.map(|l| -l);
+    let mut hi = task.limit;
+    if let Some((prev, step)) = task.prev {
+        for j in 0..6 {
+            let p = prev[j].clamp(lo[j], hi[j]);
+            lo[j] = lo[j].max(p - step);
+            hi[j] = hi[j].min(p + step);
+        }
+    }
+    (lo, hi)
 }
 
 /// Normal and tangential rows n·J, t·J of a point, and its n·J̇q̇, t·J̇q̇, n·v.
@@ -293,13 +323,14 @@ pub fn wbc_torques(
         dyn_row(r, &mut row);
         qp.push(&row, -off(r), true)?;
     }
+    let (lo, hi) = bounds(task);
     for j in 0..6 {
         dyn_row(3 + j, &mut row);
-        qp.push(&row, -task.limit[j] - off(3 + j), false)?;
+        qp.push(&row, lo[j] - off(3 + j), false)?;
         for v in row.iter_mut() {
             *v = -*v;
         }
-        qp.push(&row, -task.limit[j] + off(3 + j), false)?;
+        qp.push(&row, -hi[j] + off(3 + j), false)?;
     }
     for k in 0..ns {
         for sign in [1.0, -1.0] {
@@ -317,13 +348,24 @@ pub fn wbc_torques(
     };
     let mut out = WbcOutput::default();
     for j in 0..6 {
-        out.alloc.tau[j] = torque(&sol.x, j).clamp(-task.limit[j], task.limit[j]);
+        out.alloc.tau[j] = torque(&sol.x, j).clamp(lo[j], hi[j]);
         out.alloc.demand[j] = torque(&sol.x_eq, j);
     }
     for a in &sol.active[..sol.n_active] {
-        // Constraints 3 + 2j and 4 + 2j are joint j's bounds.
+        // Constraints 3 + 2j and 4 + 2j are joint j's lower and upper bounds: its torque
+        // limit, or its rate bound where that is the tighter.
         if (3..15).contains(a) {
-            out.alloc.saturated |= 1 << ((a - 3) / 2);
+            let j = (a - 3) / 2;
+            let at_limit = if (a - 3) % 2 == 0 {
+                lo[j] <= -task.limit[j]
+            } else {
+                hi[j] >= task.limit[j]
+            };
+            if at_limit {
+                out.alloc.saturated |= 1 << j;
+            } else {
+                out.alloc.rate_limited |= 1 << j;
+            }
         }
     }
     for k in 0..ns {

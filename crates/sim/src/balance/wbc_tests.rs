@@ -19,10 +19,20 @@ struct Standing {
     peak: f64,
     /// Largest unconstrained demand |τ| (the QP with its equalities only), N·m.
     demand_peak: f64,
+    /// Largest change of a torque from one solve to the next, N·m.
+    step_peak: f64,
+    /// Solves with a joint at its rate bound.
+    rate_bound_solves: usize,
 }
 
 /// Simulates `seconds` of standing with the QP holding the balanced stance.
 fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> Standing {
+    stand_rate(set, limit, None, seconds)
+}
+
+/// [`stand`] with the torques' change per solve (every step) bounded by `rate_step` N·m,
+/// starting from zero torques.
+fn stand_rate(set: &WbcSettings, limit: f64, rate_step: Option<f64>, seconds: f64) -> Standing {
     let robot = biped_model::Robot::default_robot().expect("test setup");
     let plant = balanced_plant(&robot, GroundChoice::RubberSole, 0.0).expect("test setup");
     let model = &plant.model;
@@ -44,7 +54,10 @@ fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> Standing {
     let mut last = WbcOutput::default();
     let mut peak: f64 = 0.0;
     let mut demand_peak: f64 = 0.0;
+    let mut step_peak: f64 = 0.0;
+    let mut rate_bound_solves = 0;
     for _ in 0..(seconds / 1e-4) as usize {
+        let prev_tau = last.alloc.tau;
         let mut force = |m: &biped_dyn::Model,
                          d: &Data,
                          _t: f64,
@@ -63,9 +76,12 @@ fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> Standing {
                 landing: 0,
                 f_ref: [0.0; 8],
                 limit: [limit; 6],
+                prev: rate_step.map(|r| (prev_tau, r)),
             };
             last = wbc_torques(set, m, contact, (d, &cdata), &task, &mut qp).expect("test setup");
+            rate_bound_solves += usize::from(last.alloc.rate_limited != 0);
             for j in 0..6 {
+                step_peak = step_peak.max((last.alloc.tau[j] - prev_tau[j]).abs());
                 out[3 + j] += last.alloc.tau[j];
                 peak = peak.max(last.alloc.tau[j].abs());
                 demand_peak = demand_peak.max(last.alloc.demand[j].abs());
@@ -79,6 +95,8 @@ fn stand(set: &WbcSettings, limit: f64, seconds: f64) -> Standing {
         measured: [0, 1, 2, 3].map(|k| cdata.spheres[k].normal_n),
         peak,
         demand_peak,
+        step_peak,
+        rate_bound_solves,
     }
 }
 
@@ -134,4 +152,24 @@ fn the_torque_bound_holds_when_the_task_wants_more() {
         r.demand_peak
     );
     assert!(r.peak <= 5.0, "torque {} over the 5 N·m bound", r.peak);
+}
+
+#[test]
+fn the_torque_rate_bound_holds_and_the_robot_still_stands() {
+    // From zero torques, each solve may change a torque by at most 0.2 N·m (2 N·m per ms at
+    // one solve per 0.1 ms step): the largest step must not exceed it (1e-9 for round-off),
+    // the bound must have been active (the stance needs tens of N·m at once), and once the
+    // torques have ramped up the robot must stand still as without the bound.
+    let r = stand_rate(&WbcSettings::default(), 100.0, Some(0.2), 2.0);
+    assert!(
+        r.step_peak <= 0.2 + 1e-9,
+        "a torque stepped {} N·m",
+        r.step_peak
+    );
+    assert!(r.rate_bound_solves > 10, "the rate bound was never active");
+    assert!(
+        r.state.qd.iter().all(|v| v.abs() < 1e-2),
+        "not standing still after 2 s: {:?}",
+        r.state.qd
+    );
 }
