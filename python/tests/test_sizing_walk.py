@@ -100,6 +100,22 @@ def test_a_tuned_set_walks_as_the_cli(cli):
         assert v <= 5.0, j
 
 
+def test_a_tuned_set_walks_downhill_as_the_cli(cli):
+    # On a -2 degree slope the QP set keeps its own plan (a plan's fit is checked on level
+    # ground, docs/walking.md item 20) and Python walks the CLI's case to the last digit.
+    path = fixture_path("walk", "balanced_qp.json")
+    out = cli("walk", "--mode", "balanced", "--seconds", "3", "--params", path,
+              "--slope-deg", "-2", "--json")
+    s = biped.walk(mode="balanced", seconds=3.0, params=path, slope_deg=-2.0).summary
+    assert s["settings"]["slope_deg"] == pytest.approx(-2.0, rel=1e-12)
+    assert out["fell"] is False and s["fell"] is False
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12)
+    with pytest.raises(ValueError, match="slope_deg"):
+        biped.walk(mode="balanced", seconds=1.0, slope_deg=45.0)
+    with pytest.raises(ValueError, match="balanced"):
+        biped.walk(mode="report", seconds=1.0, slope_deg=1.0)
+
+
 def test_a_bad_tuned_set_is_a_value_error(tmp_path):
     bad = tmp_path / "set.json"
     bad.write_text('{"robot": "x"')

@@ -179,10 +179,11 @@ fn summary<'py>(
 /// default: the default robot with the report's scaling, as the CLI). Records every
 /// `record_every`-th 0.1 ms step; `params` (balanced mode): a tuned-parameter file such
 /// as `fixtures/walk/balanced_qp.json`, replayed with its plan, QP settings and swing fade
-/// as by the CLI's `--params` (default: the embedded committed set). Same defaults as
+/// as by the CLI's `--params` (default: the embedded committed set); `slope_deg`
+/// (balanced mode): the ground's slope, degrees, + uphill, as `--slope-deg`. Same defaults as
 /// `cargo xtask walk`.
 #[pyfunction]
-#[pyo3(signature = (*, mode = "report", seconds = 10.0, seed = 1, robot = None, pso = "online", update = "printed", derivative = "fd", window_ms = 2.0, advance_ms = 200.0, record_every = 10, params = None))]
+#[pyo3(signature = (*, mode = "report", seconds = 10.0, seed = 1, robot = None, pso = "online", update = "printed", derivative = "fd", window_ms = 2.0, advance_ms = 200.0, record_every = 10, params = None, slope_deg = 0.0))]
 #[allow(clippy::too_many_arguments)]
 fn walk(
     py: Python<'_>,
@@ -197,15 +198,28 @@ fn walk(
     advance_ms: f64,
     record_every: u64,
     params: Option<std::path::PathBuf>,
+    slope_deg: f64,
 ) -> PyResult<WalkResult> {
     let modes: Vec<(&str, Mode)> = MODES.iter().map(|m| (m.name(), *m)).collect();
     let mode = pick("mode", mode, &modes)?;
     if mode == Mode::Balanced {
-        return walk_balanced(py, seconds, robot, record_every, params.as_deref());
+        return walk_balanced(
+            py,
+            seconds,
+            robot,
+            record_every,
+            params.as_deref(),
+            slope_deg,
+        );
     }
     if params.is_some() {
         return Err(value_error(
             "params: a tuned-parameter file is for mode=\"balanced\" only",
+        ));
+    }
+    if slope_deg != 0.0 {
+        return Err(value_error(
+            "slope_deg: a sloped ground is for mode=\"balanced\" only",
         ));
     }
     let scheme = pick(
@@ -290,6 +304,7 @@ fn walk_balanced(
     robot: Option<&Robot>,
     record_every: u64,
     params: Option<&std::path::Path>,
+    slope_deg: f64,
 ) -> PyResult<WalkResult> {
     use biped_sim::balance::{
         BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, balanced_walker,
@@ -303,6 +318,13 @@ fn walk_balanced(
     if record_every == 0 {
         return Err(value_error("record_every: must be >= 1"));
     }
+    // The CLI's bound (`--slope-deg`).
+    if !(slope_deg.is_finite() && slope_deg.abs() <= 20.0) {
+        return Err(value_error(format!(
+            "slope_deg={slope_deg}: must be within ±20 (degrees, + uphill)"
+        )));
+    }
+    let slope = slope_deg.to_radians();
     let default_robot;
     let (r, name) = match robot {
         Some(r) => (&r.robot, r.robot.name.clone()),
@@ -318,7 +340,7 @@ fn walk_balanced(
             let w = tuned_walker(
                 r,
                 GroundChoice::RubberSole,
-                0.0,
+                slope,
                 &f,
                 dir,
                 BalanceSettings::default(),
@@ -331,7 +353,7 @@ fn walk_balanced(
             let w = balanced_walker(
                 r,
                 GroundChoice::RubberSole,
-                0.0,
+                slope,
                 p,
                 BalanceSettings::default(),
             )
