@@ -2,7 +2,8 @@
 //! the trunk on a planar slide-x / slide-z / hinge base whose values are q[0..3] of report
 //! eq. 3.1, the six leg hinges (values q[3..9], signs as ours) with the leg chain's limits,
 //! the four heel/toe contact spheres, a floor, six `motor` actuators with `ctrlrange` ± the
-//! controller's torque limit (biped-sim, the report's 100 N·m motor, §1.3), and contact
+//! controller's torque limit (the robot file's `torque_limits_nm`, else the report's
+//! 100 N·m motor, §1.3), and contact
 //! parameters mapped from our Hunt–Crossley ground (eq. 3.28–3.29).
 //!
 //! Contact mapping (docs/mujoco.md). With an elliptic cone, MuJoCo's normal force of one
@@ -143,7 +144,7 @@ pub fn mjcf(robot: &Robot) -> Result<String> {
     let c = &robot.contact;
     let params = ContactParams::scone_h0918m();
     let mc = mujoco_contact(robot, &params)?;
-    let tau = biped_sim::pd::DEFAULT_TORQUE_LIMIT_NM;
+    let taus = biped_sim::balance::BalanceSettings::for_robot(robot).torque_limit_nm;
     let lim = planar_limits(robot);
     let mut o = String::new();
     let _ = writeln!(
@@ -264,6 +265,7 @@ pub fn mjcf(robot: &Robot) -> Result<String> {
     let _ = writeln!(o, "  <actuator>");
     for (side, first) in [("r", 4), ("l", 7)] {
         for (k, j) in ["hip", "knee", "ankle"].iter().enumerate() {
+            let tau = taus[k];
             let _ = writeln!(
                 o,
                 "    <motor name=\"tau_{j}_{side}\" joint=\"q{}_{j}_{side}\" gear=\"1\" ctrlrange=\"{} {tau}\"/>",

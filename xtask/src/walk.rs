@@ -86,9 +86,11 @@ pub struct Args {
     /// Balanced mode: joint-angle sensor noise, degrees RMS.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub noise_deg: f64,
-    /// Balanced mode: torque limit per joint, N·m (one value or six).
-    #[arg(long, default_value = "100")]
-    pub torque_limit_nm: String,
+    /// Balanced mode: torque limit per joint, N·m: one value, six (hip, knee, ankle right,
+    /// then left), or `motor` (the peak torque of `--motor`) [default: the robot file's
+    /// `torque_limits_nm`, else 100]
+    #[arg(long)]
+    pub torque_limit_nm: Option<String>,
     /// Balanced mode: find the largest survived 0.1 s pushes at mid-stance, both ways.
     #[arg(long)]
     pub push_test: bool,
@@ -186,7 +188,7 @@ impl Args {
             ground: "rubber".into(),
             slope_deg: 0.0,
             noise_deg: 0.0,
-            torque_limit_nm: "100".into(),
+            torque_limit_nm: None,
             push_test: false,
             qp_torque_rate: None,
             push_scan: None,

@@ -23,7 +23,15 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     rep.summary("walk_balanced", summary(&main));
     let mut long = None;
     let mut scone = None;
+    let mut motor = None;
     if !quick {
+        // The same set with the torque limits of the motor `sizing` chose (its peak).
+        let mut m = Args::defaults("balanced", "online", claim_s);
+        m.torque_limit_nm = Some("motor".into());
+        m.push_scan = Some(crate::walk_balanced::REPRODUCE_SCAN);
+        let r = simulate(&m, false)?;
+        rep.summary("walk_balanced_motor_limits", summary(&r));
+        motor = Some(r);
         let mut b = Args::defaults("balanced", "online", 60.0);
         b.record_every = 1000;
         let r = simulate(&b, false)?;
@@ -160,6 +168,18 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     );
     if let Some(l) = &long {
         s.row("balanced: 60 s walk", "—", verdict(l), "same parameters");
+    }
+    if let (Some(m), Some(sc)) = (&motor, motor.as_ref().and_then(|m| m.scan.as_ref())) {
+        s.row(
+            format!(
+                "balanced within the chosen motor's peak ({} N·m): walk; pushes at {} mid-stances, smallest / median, forward | backward (N·s)",
+                m.setup.walker.settings.torque_limit_nm[0],
+                sc.moments.len()
+            ),
+            "≥ 50 (issue 10's aim)",
+            format!("{}; {}", verdict(m), crate::walk_balanced::scan_cell(sc)),
+            "`--torque-limit-nm motor`: the limits of the motor `sizing` chose instead of the report's 100 N·m (docs/walking.md item 20)",
+        );
     }
     if let Some(c) = &scone {
         s.row(

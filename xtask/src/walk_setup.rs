@@ -123,15 +123,35 @@ pub fn setup(args: &Args) -> Result<Setup> {
         }
         None => biped_model::Robot::default_robot()?,
     };
-    let mut settings = BalanceSettings::default();
-    let limits = cli::parse_list(&args.torque_limit_nm, "--torque-limit-nm")?;
-    match limits.len() {
-        1 => settings.torque_limit_nm = [limits[0]; 6],
-        6 => settings.torque_limit_nm.copy_from_slice(&limits),
-        n => {
-            return Err(bad(format!(
-                "--torque-limit-nm: expected 1 or 6 values, got {n}"
-            )));
+    // Torque limits: the flag, else the robot file's, else the report's ±100 N·m.
+    let mut settings = BalanceSettings::for_robot(&robot);
+    match args.torque_limit_nm.as_deref() {
+        None => {}
+        Some("motor") => {
+            let cat = biped_sizing::Catalogue::default_catalogue()?;
+            let m = cat
+                .motors
+                .iter()
+                .find(|m| m.name == args.motor)
+                .ok_or_else(|| {
+                    bad(format!(
+                        "--torque-limit-nm motor: --motor {:?} is not in fixtures/motors.json",
+                        args.motor
+                    ))
+                })?;
+            settings.torque_limit_nm = [m.peak_nm; 6];
+        }
+        Some(list) => {
+            let limits = cli::parse_list(list, "--torque-limit-nm")?;
+            match limits.len() {
+                1 => settings.torque_limit_nm = [limits[0]; 6],
+                6 => settings.torque_limit_nm.copy_from_slice(&limits),
+                n => {
+                    return Err(bad(format!(
+                        "--torque-limit-nm: expected 1 or 6 values (N·m) or `motor`, got {n}"
+                    )));
+                }
+            }
         }
     }
     settings.validate().map_err(bad)?;

@@ -418,3 +418,63 @@ fn assert_human_stride_time(v: &serde_json::Value) {
         "{st} vs {reference}"
     );
 }
+
+#[test]
+fn torque_limits_come_from_the_flag_the_motor_or_the_robot_file() {
+    let limits = |args: &[&str]| -> Vec<f64> {
+        let mut a = vec!["walk", "--mode", "balanced", "--seconds", "0.5", "--json"];
+        a.extend_from_slice(args);
+        let (code, out, err) = xtask(&a);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+        ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"]
+            .iter()
+            .map(|j| v["torque_limit_nm"][j].as_f64().expect("limit"))
+            .collect()
+    };
+    // The report's ±100 N·m without anything else.
+    assert_eq!(limits(&[]), vec![100.0; 6]);
+    // `motor`: the peak of the motor `sizing` chooses, DM-J10010L-2EC, 120 N·m
+    // (fixtures/motors.json, Seeed Studio's table).
+    assert_eq!(limits(&["--torque-limit-nm", "motor"]), vec![120.0; 6]);
+    // A robot file's torque_limits_nm, unless the flag overrides it.
+    let dir = std::env::temp_dir().join(format!("biped-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fixtures/robot.json"
+    ))
+    .expect("robot");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    v["torque_limits_nm"] =
+        serde_json::json!({"hip_nm": 130.0, "knee_nm": 110.0, "ankle_nm": 90.0});
+    let path = dir.join("limits.json");
+    std::fs::write(&path, serde_json::to_string(&v).expect("ser")).expect("write");
+    let p = path.to_string_lossy().to_string();
+    assert_eq!(
+        limits(&["--robot", &p]),
+        vec![130.0, 110.0, 90.0, 130.0, 110.0, 90.0]
+    );
+    assert_eq!(
+        limits(&["--robot", &p, "--torque-limit-nm", "100"]),
+        vec![100.0; 6]
+    );
+    v["torque_limits_nm"]["knee_nm"] = serde_json::json!(0.0);
+    std::fs::write(&path, serde_json::to_string(&v).expect("ser")).expect("write");
+    assert_bad(
+        &["walk", "--mode", "balanced", "--robot", &p],
+        "torque_limits_nm.knee_nm",
+    );
+    assert_bad(
+        &[
+            "walk",
+            "--mode",
+            "balanced",
+            "--torque-limit-nm",
+            "motor",
+            "--motor",
+            "no such motor",
+        ],
+        "--motor",
+    );
+}

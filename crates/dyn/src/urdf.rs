@@ -15,6 +15,8 @@
 //! exactly this crate's; otherwise diagonal with I_xx = I_yy = I_zz = the sagittal inertia
 //! (placeholders satisfying the triangle inequalities). The left leg mirrors the products
 //! (ours Ixz, Iyz change sign). Heel and toe spheres are collision geometry of the feet.
+//! The leg joints' `effort` is the robot file's `torque_limits_nm` (hip, knee, ankle), else
+//! the report's 100 N·m motor; the base's virtual joints carry a 1000 N (N·m) placeholder.
 
 use std::fmt::Write as _;
 
@@ -79,6 +81,13 @@ fn base_link(out: &mut String, name: &str) {
     let _ = writeln!(out, "  </link>");
 }
 
+/// `effort` of the planar base's virtual joints (no actuator drives them; a bound no
+/// contact or gravity load reaches).
+const BASE_EFFORT: f64 = 1000.0;
+
+/// Motor limit of the leg joints when the robot file has none: the report's 100 N·m (§1.3).
+const REPORT_TORQUE_LIMIT_NM: f64 = 100.0;
+
 /// Writes one `<joint>`.
 fn joint(
     out: &mut String,
@@ -88,6 +97,7 @@ fn joint(
     child: &str,
     xyz: [f64; 3],
     axis: &str,
+    effort: f64,
 ) {
     let (lo, hi) = if kind == "prismatic" {
         (-100.0, 100.0)
@@ -105,7 +115,7 @@ fn joint(
     let _ = writeln!(out, "    <axis xyz=\"{axis}\"/>");
     let _ = writeln!(
         out,
-        "    <limit lower=\"{lo}\" upper=\"{hi}\" effort=\"1000\" velocity=\"100\"/>"
+        "    <limit lower=\"{lo}\" upper=\"{hi}\" effort=\"{effort}\" velocity=\"100\"/>"
     );
     let _ = writeln!(out, "  </joint>");
 }
@@ -125,6 +135,11 @@ pub fn urdf(robot: &Robot) -> String {
          Gravity {} m/s^2 along -z. -->",
         robot.name, robot.gravity_mps2
     );
+    let effort = robot
+        .torque_limits_nm
+        .map_or([REPORT_TORQUE_LIMIT_NM; 3], |t| {
+            [t.hip_nm, t.knee_nm, t.ankle_nm]
+        });
     let _ = writeln!(out, "<robot name=\"{}\">", robot.name);
     let _ = writeln!(out, "  <link name=\"world\"/>");
     for name in ["base_x", "base_z"] {
@@ -138,6 +153,7 @@ pub fn urdf(robot: &Robot) -> String {
         "base_x",
         [0.0; 3],
         "1 0 0",
+        BASE_EFFORT,
     );
     joint(
         &mut out,
@@ -147,10 +163,18 @@ pub fn urdf(robot: &Robot) -> String {
         "base_z",
         [0.0; 3],
         "0 0 1",
+        BASE_EFFORT,
     );
     link(&mut out, "trunk", &s.trunk, None);
     joint(
-        &mut out, "q3_pitch", "revolute", "base_z", "trunk", [0.0; 3], "0 -1 0",
+        &mut out,
+        "q3_pitch",
+        "revolute",
+        "base_z",
+        "trunk",
+        [0.0; 3],
+        "0 -1 0",
+        BASE_EFFORT,
     );
     for (side, y, first) in [("r", -w, 4), ("l", w, 7)] {
         let thigh = format!("thigh_{side}");
@@ -165,6 +189,7 @@ pub fn urdf(robot: &Robot) -> String {
             &thigh,
             [0.0, y, 0.0],
             "0 -1 0",
+            effort[0],
         );
         link(&mut out, &shank, &s.shank, None);
         joint(
@@ -175,6 +200,7 @@ pub fn urdf(robot: &Robot) -> String {
             &shank,
             [0.0, 0.0, -lt],
             "0 -1 0",
+            effort[1],
         );
         link(&mut out, &foot, &s.foot, Some((robot, true)));
         joint(
@@ -185,6 +211,7 @@ pub fn urdf(robot: &Robot) -> String {
             &foot,
             [0.0, 0.0, -ls],
             "0 -1 0",
+            effort[2],
         );
     }
     let _ = writeln!(out, "</robot>");

@@ -63,3 +63,37 @@ fn urdf_has_nine_joints_in_q_order_and_the_robot_mass() {
         .count();
     assert_eq!(spheres, 4);
 }
+
+#[test]
+fn urdf_leg_efforts_are_the_robot_files_torque_limits() {
+    // Without torque_limits_nm: the report's 100 N·m motor (§1.3) on the six leg joints;
+    // with them, hip/knee/ankle on both legs.
+    let efforts = |robot: &biped_model::Robot| -> Vec<f64> {
+        let text = biped_dyn::urdf(robot);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("joint"))
+            .skip(3)
+            .map(|j| {
+                j.children()
+                    .find(|c| c.has_tag_name("limit"))
+                    .unwrap()
+                    .attribute("effort")
+                    .unwrap()
+                    .parse::<f64>()
+                    .unwrap()
+            })
+            .collect()
+    };
+    let mut robot = biped_model::Robot::default_robot().unwrap();
+    assert_eq!(efforts(&robot), vec![100.0; 6]);
+    robot.torque_limits_nm = Some(biped_model::TorqueLimits {
+        hip_nm: 150.0,
+        knee_nm: 120.0,
+        ankle_nm: 90.0,
+    });
+    assert_eq!(
+        efforts(&robot),
+        vec![150.0, 120.0, 90.0, 150.0, 120.0, 90.0]
+    );
+}

@@ -62,6 +62,27 @@ pub struct ContactGeometry {
     pub toe_m: [f64; 2],
 }
 
+/// Peak torque of each joint's motor, N·m (the same on both legs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueLimits {
+    /// Hip flexion–extension, N·m.
+    pub hip_nm: f64,
+    /// Knee, N·m.
+    pub knee_nm: f64,
+    /// Ankle, N·m.
+    pub ankle_nm: f64,
+}
+
+impl TorqueLimits {
+    /// The six planar joints' limits in the simulation's order (hip, knee, ankle of the
+    /// right leg, then of the left).
+    pub fn per_joint(&self) -> [f64; 6] {
+        let l = [self.hip_nm, self.knee_nm, self.ankle_nm];
+        [l[0], l[1], l[2], l[0], l[1], l[2]]
+    }
+}
+
 /// A validated robot description.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -85,6 +106,10 @@ pub struct Robot {
     pub contact: ContactGeometry,
     /// The left leg as a DH chain (report Table 2.1, corrected; lengths in m).
     pub leg_chain: ChainDesc,
+    /// The joint motors' peak torques, N·m (optional: without them the free walk uses the
+    /// report's ±100 N·m, or `walk --torque-limit-nm`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_limits_nm: Option<TorqueLimits>,
 }
 
 /// A physical inertia tensor: finite, positive principal moments Ixx, Iyy, Izz satisfying
@@ -219,6 +244,15 @@ impl Robot {
             });
         }
         self.leg_chain.validate("leg_chain.")?;
+        if let Some(t) = &self.torque_limits_nm {
+            for (k, v) in [
+                ("hip_nm", t.hip_nm),
+                ("knee_nm", t.knee_nm),
+                ("ankle_nm", t.ankle_nm),
+            ] {
+                positive_at_most(|| format!("torque_limits_nm.{k}"), v, 1e4, "N·m")?;
+            }
+        }
         Ok(())
     }
 

@@ -190,3 +190,34 @@ fn extreme_but_finite_values_are_refused_as_not_physical() {
         assert!(e.contains("not physical") || e.contains("finite"), "{e}");
     }
 }
+
+#[test]
+fn torque_limits_are_optional_positive_and_per_joint() {
+    // Absent in the default robot (the free walk then uses the report's ±100 N·m).
+    assert!(
+        Robot::default_robot()
+            .expect("robot")
+            .torque_limits_nm
+            .is_none()
+    );
+    let mut v = default_json();
+    v["torque_limits_nm"] =
+        serde_json::json!({"hip_nm": 150.0, "knee_nm": 120.0, "ankle_nm": 90.0});
+    let r = load(&v).expect("valid limits");
+    let t = r.torque_limits_nm.expect("limits");
+    // Order of the simulation's joints: hip, knee, ankle of the right leg, then the left.
+    assert_eq!(t.per_joint(), [150.0, 120.0, 90.0, 150.0, 120.0, 90.0]);
+    // Round trip through the writer.
+    let back = Robot::from_json_str(&r.to_json_string(), "back.json").expect("round trip");
+    assert_eq!(back.torque_limits_nm, r.torque_limits_nm);
+    let e = err_of(
+        &["torque_limits_nm"],
+        serde_json::json!({"hip_nm": -5.0, "knee_nm": 120.0, "ankle_nm": 90.0}),
+    );
+    assert!(e.contains("torque_limits_nm.hip_nm"), "{e}");
+    let e = err_of(
+        &["torque_limits_nm"],
+        serde_json::json!({"hip_nm": 100.0, "knee_nm": 120.0}),
+    );
+    assert!(e.contains("ankle_nm"), "{e}");
+}

@@ -343,7 +343,7 @@ fn walk_balanced(
                 slope,
                 &f,
                 dir,
-                BalanceSettings::default(),
+                BalanceSettings::for_robot(r),
             )
             .py()?;
             (w, path.display().to_string())
@@ -355,7 +355,7 @@ fn walk_balanced(
                 GroundChoice::RubberSole,
                 slope,
                 p,
-                BalanceSettings::default(),
+                BalanceSettings::for_robot(r),
             )
             .py()?;
             (w, "fixtures/walk/balanced.json (embedded)".to_string())

@@ -120,7 +120,13 @@ pub fn walk_of(robot: &Robot, req: &WalkRequest) -> Result<WalkSummary, Scenario
     let ground = ground_of(&req.ground).map_err(|m| ScenarioError::spec("walk", "ground", m))?;
     let (params, mut source) = committed_params()?;
     source = format!("fixtures/walk/balanced.json (tuned for the default robot): {source}");
-    let mut walker = balanced_walker(robot, ground, 0.0, params, BalanceSettings::default())?;
+    let mut walker = balanced_walker(
+        robot,
+        ground,
+        0.0,
+        params,
+        BalanceSettings::for_robot(robot),
+    )?;
     if req.tune {
         let mut cfg = TuneConfig::standard(req.seed);
         cfg.start = params;

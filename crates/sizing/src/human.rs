@@ -223,6 +223,7 @@ impl HumanModel {
             },
             contact,
             leg_chain: chain,
+            torque_limits_nm: None,
         };
         robot.validate()?;
         Ok(Self {

@@ -264,6 +264,16 @@ impl Default for BalanceSettings {
 }
 
 impl BalanceSettings {
+    /// The defaults with `robot`'s joint torque limits (its `torque_limits_nm`), or the
+    /// report's ±100 N·m where the robot file has none.
+    pub fn for_robot(robot: &biped_model::Robot) -> Self {
+        let mut s = BalanceSettings::default();
+        if let Some(t) = &robot.torque_limits_nm {
+            s.torque_limit_nm = t.per_joint();
+        }
+        s
+    }
+
     /// Checks every value.
     pub fn validate(&self) -> Result<(), SimError> {
         crate::pd::validate_torque_limits(&self.torque_limit_nm)?;
