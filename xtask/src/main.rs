@@ -25,6 +25,7 @@ mod walk;
 mod walk_balanced;
 mod walk_balanced_figures;
 mod walk_balanced_report;
+mod walk_balanced_studies;
 mod walk_figures;
 mod walk_plan;
 mod walk_plan_report;
