@@ -215,7 +215,7 @@ pub fn summary(b: &BalancedRun) -> Value {
 /// `--push-scan`'s summary for a report cell: smallest / median forward | backward, N·s.
 pub fn scan_cell(sc: &biped_sim::balance::PushScan) -> String {
     format!(
-        "{:.0} / {:.0} | {:.0} / {:.0}",
+        "{:.1} / {:.1} | {:.1} / {:.1}",
         sc.min_ns[0], sc.median_ns[0], sc.min_ns[1], sc.median_ns[1]
     )
 }
