@@ -304,6 +304,7 @@ pub fn run(args: &Args) -> Result<()> {
                 planned_force_share: w.settings.planned_force_share,
                 whole_body_qp: w.settings.whole_body_qp,
                 shape_swing_fade: w.settings.shape_swing_fade,
+                torque_limit_nm: Some(w.settings.torque_limit_nm),
             };
             cli::write_text(
                 &dir.join("balanced.json"),

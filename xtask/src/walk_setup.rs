@@ -123,7 +123,8 @@ pub fn setup(args: &Args) -> Result<Setup> {
         }
         None => biped_model::Robot::default_robot()?,
     };
-    // Torque limits: the flag, else the robot file's, else the report's ±100 N·m.
+    // Torque limits: the flag, else the robot file's, else the params file's (below), else
+    // the report's ±100 N·m.
     let mut settings = BalanceSettings::for_robot(&robot);
     match args.torque_limit_nm.as_deref() {
         None => {}
@@ -162,6 +163,13 @@ pub fn setup(args: &Args) -> Result<Setup> {
             let f = read_tuned(p)?;
             wbc = f.whole_body_qp;
             settings.shape_swing_fade = f.shape_swing_fade;
+            if let (None, None, Some(l)) = (
+                &args.torque_limit_nm,
+                &robot.torque_limits_nm,
+                f.torque_limit_nm,
+            ) {
+                settings.torque_limit_nm = l;
+            }
             let plan = match &f.plan {
                 Some(rel) => {
                     let path = p.parent().unwrap_or(Path::new(".")).join(rel);

@@ -3,8 +3,13 @@
 //! controller needs to replay them — the planned stride they track (a `stride_plan.json`
 //! beside the file, module [`crate::stride`]), the share of planned forces in the computed
 //! torque, the whole-body QP's settings (module [`crate::balance::wbc`]) and the swing fade
-//! of the reshaping (module [`crate::balance::shape`]). Shared by the CLI and the Python
+//! of the reshaping (module [`crate::balance::shape`]), and the torque limits it was tuned
+//! within (a set tuned at its limits is a controller for those motors: the QP set tuned at
+//! ±100 N·m falls with ±150, docs/walking.md item 20). Shared by the CLI and the Python
 //! package, so that both replay a set the same way.
+//!
+//! Torque limits on replay: the caller's explicit choice (`walk --torque-limit-nm`), else
+//! the robot file's `torque_limits_nm` (the hardware), else the file's own, else ±100 N·m.
 
 use std::path::Path;
 
@@ -42,6 +47,10 @@ pub struct TunedFile {
     /// Which joint kinds' reshaping fades out over the swing (absent: none).
     #[serde(default, skip_serializing_if = "SwingFade::is_none")]
     pub shape_swing_fade: SwingFade,
+    /// The torque limits the parameters were tuned within, N·m (hip, knee, ankle right,
+    /// then left; absent: the report's ±100 N·m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_limit_nm: Option<[f64; 6]>,
 }
 
 fn bad(origin: &str, message: String) -> SimError {
@@ -63,6 +72,9 @@ pub fn parse_tuned(text: &str, origin: &str) -> Result<TunedFile, SimError> {
     f.params
         .validate()
         .map_err(|e| bad(origin, e.to_string()))?;
+    if let Some(l) = &f.torque_limit_nm {
+        crate::pd::validate_torque_limits(l).map_err(|e| bad(origin, e.to_string()))?;
+    }
     Ok(f)
 }
 
@@ -90,8 +102,10 @@ pub fn read_plan_file(path: &Path) -> Result<StridePlan, SimError> {
 
 /// The walker that replays `file` (read from `dir`, where its plan lies) on `robot`: its
 /// parameters, planned-force share, QP settings and swing fade over `base`, tracking its
-/// plan. A plan made for another robot (it would need a force on this robot's trunk,
-/// [`plan_fits`]) is refused with what to do: plan this robot's stride first.
+/// plan. The torque limits: the robot file's where it has them (`base` carries them, e.g.
+/// [`BalanceSettings::for_robot`]), else the file's, else `base`'s. A plan made for another
+/// robot (it would need a force on this robot's trunk, [`plan_fits`]) is refused with what
+/// to do: plan this robot's stride first.
 pub fn tuned_walker(
     robot: &biped_model::Robot,
     ground: GroundChoice,
@@ -100,12 +114,15 @@ pub fn tuned_walker(
     dir: &Path,
     base: BalanceSettings,
 ) -> Result<Walker, SimError> {
-    let settings = BalanceSettings {
+    let mut settings = BalanceSettings {
         planned_force_share: file.planned_force_share,
         whole_body_qp: file.whole_body_qp,
         shape_swing_fade: file.shape_swing_fade,
         ..base
     };
+    if let (None, Some(l)) = (&robot.torque_limits_nm, file.torque_limit_nm) {
+        settings.torque_limit_nm = l;
+    }
     let walker = balanced_walker(robot, ground, slope_rad, file.params, settings)?;
     let Some(rel) = &file.plan else {
         return Ok(walker);
@@ -217,5 +234,52 @@ mod tests {
             e.to_string().contains("plan this robot's stride first"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_limits_a_set_was_tuned_within_replay_unless_the_robot_has_its_own() {
+        let text = std::fs::read_to_string(fixture("balanced_qp.json")).expect("fixture");
+        let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+        v["torque_limit_nm"] = serde_json::json!([120.0, 110.0, 90.0, 120.0, 110.0, 90.0]);
+        let f = parse_tuned(&v.to_string(), "set.json").expect("limits");
+        let mut robot = biped_model::Robot::default_robot().expect("robot");
+        let base = BalanceSettings::for_robot(&robot);
+        let w = tuned_walker(
+            &robot,
+            GroundChoice::RubberSole,
+            0.0,
+            &f,
+            &fixture(""),
+            base,
+        )
+        .expect("walker");
+        assert_eq!(
+            w.settings.torque_limit_nm,
+            [120.0, 110.0, 90.0, 120.0, 110.0, 90.0]
+        );
+        // The robot file's limits are the hardware's: they win.
+        robot.torque_limits_nm = Some(biped_model::TorqueLimits {
+            hip_nm: 100.0,
+            knee_nm: 100.0,
+            ankle_nm: 80.0,
+        });
+        let base = BalanceSettings::for_robot(&robot);
+        let w = tuned_walker(
+            &robot,
+            GroundChoice::RubberSole,
+            0.0,
+            &f,
+            &fixture(""),
+            base,
+        )
+        .expect("walker");
+        assert_eq!(
+            w.settings.torque_limit_nm,
+            [100.0, 100.0, 80.0, 100.0, 100.0, 80.0]
+        );
+        // A non-physical limit in the file is refused, naming the file.
+        v["torque_limit_nm"] = serde_json::json!([120.0, -1.0, 90.0, 120.0, 110.0, 90.0]);
+        let e = parse_tuned(&v.to_string(), "set.json").expect_err("negative");
+        assert!(e.to_string().contains("set.json"), "{e}");
     }
 }
