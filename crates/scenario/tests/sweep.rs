@@ -126,6 +126,47 @@ fn a_mass_edit_updates_the_total_and_a_bad_variant_is_a_row() -> Result<(), Scen
     Ok(())
 }
 
+#[test]
+fn a_motor_torque_sweep_starts_from_the_reports_limits() -> Result<(), ScenarioError> {
+    // The default robot has no torque_limits_nm: a hip-torque parameter starts from the
+    // report's ±100 N·m on every joint and changes only the hips (docs/sweeps.md).
+    let text = r#"{"name": "hip", "design": {"method": "grid"},
+        "parameters": [{"name": "/torque_limits_nm/hip_nm", "values": [120.0, -5.0]}],
+        "analyses": {"workspace": {"samples": 200}}}"#;
+    let sw = spec(text)?;
+    let vs = variants(&sw);
+    let (r, _) = variant_robot(&sw, &vs[0])?;
+    let t = r.torque_limits_nm.expect("limits");
+    assert_eq!(t.per_joint(), [120.0, 100.0, 100.0, 120.0, 100.0, 100.0]);
+    // A non-physical torque is the variant's failure, naming the field.
+    let e = variant_robot(&sw, &vs[1])
+        .expect_err("negative torque")
+        .to_string();
+    assert!(e.contains("torque_limits_nm.hip_nm"), "{e}");
+    // The committed motor sweep: 4 hip × 3 knee torques, first parameter slowest; its
+    // fifth variant is 120 / 120 N·m at hips and knees, the ankles at the report's 100.
+    let m = Sweep::from_json_str(
+        include_str!("../../../fixtures/sweeps/motor_torque.json"),
+        "fixtures/sweeps/motor_torque.json",
+        Path::new("."),
+    )?;
+    let mv = variants(&m);
+    assert_eq!(mv.len(), 12);
+    let (r, _) = variant_robot(&m, &mv[4])?;
+    assert_eq!(
+        r.torque_limits_nm.expect("limits").per_joint(),
+        [120.0, 120.0, 100.0, 120.0, 120.0, 100.0]
+    );
+    // Another pointer into a missing object is still an error of the spec.
+    let e = err_of(
+        r#"{"name": "x", "design": {"method": "grid"},
+        "parameters": [{"name": "/no_such/field", "values": [1.0, 2.0]}],
+        "analyses": {"workspace": {"samples": 200}}}"#,
+    );
+    assert!(e.contains("no such field"), "{e}");
+    Ok(())
+}
+
 fn err_of(text: &str) -> String {
     match spec(text) {
         Err(e) => e.to_string(),

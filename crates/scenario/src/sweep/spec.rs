@@ -320,8 +320,20 @@ impl Sweep {
         let ser = |what: &str, r: Result<String, serde_json::Error>| {
             r.map_err(|e| ScenarioError::spec(origin, what, e.to_string()))
         };
-        let robot_json = serde_json::to_value(&robot)
+        let mut robot_json = serde_json::to_value(&robot)
             .map_err(|e| ScenarioError::spec(origin, "robot", e.to_string()))?;
+        // A motor-torque parameter on a robot without torque limits starts from the report's
+        // ±100 N·m (what the free walk uses without them).
+        if spec
+            .parameters
+            .iter()
+            .any(|p| p.name.starts_with("/torque_limits_nm/"))
+            && robot.torque_limits_nm.is_none()
+        {
+            let d = biped_sim::pd::DEFAULT_TORQUE_LIMIT_NM;
+            robot_json["torque_limits_nm"] =
+                serde_json::json!({"hip_nm": d, "knee_nm": d, "ankle_nm": d});
+        }
         let params = crate::sweep::check::check_params(&spec, origin, &robot_json, &catalogue)?;
         crate::sweep::check::check_rest(&spec, origin, &params)?;
         let canonical = format!(
