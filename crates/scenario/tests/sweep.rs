@@ -167,6 +167,37 @@ fn a_motor_torque_sweep_starts_from_the_reports_limits() -> Result<(), ScenarioE
     Ok(())
 }
 
+#[test]
+fn a_motor_parameter_sets_the_walks_torque_limits() -> Result<(), ScenarioError> {
+    // The two DM-J10010 variants of fixtures/motors.json (Seeed Studio's table: 120 and
+    // 150 N·m peak): the default set's hips and knees reach their limit in a 3 s walk, so
+    // the peaks are the motors' peaks exactly.
+    let text = r#"{"name": "m", "design": {"method": "grid"},
+        "parameters": [{"name": "motor", "values": ["DM-J10010L-2EC (48 V)", "DM-J10010-2EC (48 V)"]}],
+        "analyses": {"walk": {"mode": "balanced", "seconds": 3, "seed": 1}}}"#;
+    let sw = spec(text)?;
+    let vs = variants(&sw);
+    for (v, peak) in vs.iter().zip([120.0, 150.0]) {
+        let row = evaluate(&sw, v);
+        assert_eq!(row.status, "ok", "{:?}", row.error);
+        let hip = row.metrics["walk.torque_peak_hip_r_nm"]
+            .as_f64()
+            .expect("peak");
+        assert!(
+            (hip - peak).abs() < 1e-9,
+            "hip peak {hip} with a {peak} N·m motor"
+        );
+    }
+    // Without a walk or a sizing the motor acts on nothing.
+    let e = err_of(
+        r#"{"name": "m", "design": {"method": "grid"},
+        "parameters": [{"name": "motor", "values": ["DM-J10010L-2EC (48 V)"]}],
+        "analyses": {"workspace": {"samples": 200}}}"#,
+    );
+    assert!(e.contains("analyses.walk"), "{e}");
+    Ok(())
+}
+
 fn err_of(text: &str) -> String {
     match spec(text) {
         Err(e) => e.to_string(),

@@ -348,12 +348,19 @@ pub fn check_rest(spec: &SweepSpec, origin: &str, params: &[Param]) -> Result<()
         }
     } else if let Some(p) = params
         .iter()
-        .find(|p| matches!(p.target, Target::Motor | Target::GaitSpeed))
+        .find(|p| p.target == Target::GaitSpeed || (p.target == Target::Motor && a.walk.is_none()))
     {
         return Err(ScenarioError::spec(
             origin,
             "parameters",
-            format!("{} acts on the sizing; add `analyses.sizing`", p.column),
+            if p.target == Target::Motor {
+                format!(
+                    "{} acts on the sizing and the walk's torque limits; add `analyses.sizing` or `analyses.walk`",
+                    p.column
+                )
+            } else {
+                format!("{} acts on the sizing; add `analyses.sizing`", p.column)
+            },
         ));
     }
     if let Some(w) = &a.walk {

@@ -181,6 +181,18 @@ fn run(sw: &Sweep, v: &Variant, m: &mut Map<String, Value>) -> Result<(), (&'sta
         m.insert("sizing.knee_bracket_sf".into(), num(s.bracket_safety[1]));
     }
     if let Some(req) = &a.walk {
+        // A `motor` parameter is the walk's motor too: its peak torque on every joint, where
+        // the robot file states no limits of its own.
+        let mut robot = robot.clone();
+        if let (Some(name), None) = (&ov.motor, &robot.torque_limits_nm)
+            && let Some(mo) = sw.catalogue.motors.iter().find(|mo| &mo.name == name)
+        {
+            robot.torque_limits_nm = Some(biped_model::TorqueLimits {
+                hip_nm: mo.peak_nm,
+                knee_nm: mo.peak_nm,
+                ankle_nm: mo.peak_nm,
+            });
+        }
         let w = walk_of(&robot, req).map_err(|e| ("walk", e.to_string()))?;
         let d = &w.detail;
         let g = |k: &str| d.get(k).cloned().unwrap_or(Value::Null);
