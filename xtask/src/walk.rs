@@ -87,7 +87,8 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub noise_deg: f64,
     /// Balanced mode: torque limit per joint, N·m: one value, six (hip, knee, ankle right,
-    /// then left), or `motor` (the peak torque of `--motor`) [default: the robot file's
+    /// then left), `motor` (the peak torque of `--motor`) or `envelope` (its torque–speed
+    /// envelope τ_peak (1 − |ω|/ω₀) at each step's joint rates) [default: the robot file's
     /// `torque_limits_nm`, else 100]
     #[arg(long)]
     pub torque_limit_nm: Option<String>,

@@ -128,7 +128,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
     let mut settings = BalanceSettings::for_robot(&robot);
     match args.torque_limit_nm.as_deref() {
         None => {}
-        Some("motor") => {
+        Some(which @ ("motor" | "envelope")) => {
             let cat = biped_sizing::Catalogue::default_catalogue()?;
             let m = cat
                 .motors
@@ -136,11 +136,14 @@ pub fn setup(args: &Args) -> Result<Setup> {
                 .find(|m| m.name == args.motor)
                 .ok_or_else(|| {
                     bad(format!(
-                        "--torque-limit-nm motor: --motor {:?} is not in fixtures/motors.json",
+                        "--torque-limit-nm {which}: --motor {:?} is not in fixtures/motors.json",
                         args.motor
                     ))
                 })?;
             settings.torque_limit_nm = [m.peak_nm; 6];
+            if which == "envelope" {
+                settings.envelope_no_load_radps = Some(m.no_load_speed_rad_s);
+            }
         }
         Some(list) => {
             let limits = cli::parse_list(list, "--torque-limit-nm")?;
@@ -149,7 +152,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
                 6 => settings.torque_limit_nm.copy_from_slice(&limits),
                 n => {
                     return Err(bad(format!(
-                        "--torque-limit-nm: expected 1 or 6 values (N·m) or `motor`, got {n}"
+                        "--torque-limit-nm: expected 1 or 6 values (N·m), `motor` or `envelope`, got {n}"
                     )));
                 }
             }

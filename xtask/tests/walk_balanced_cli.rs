@@ -437,6 +437,26 @@ fn torque_limits_come_from_the_flag_the_motor_or_the_robot_file() {
     // `motor`: the peak of the motor `sizing` chooses, DM-J10010L-2EC, 120 N·m
     // (fixtures/motors.json, Seeed Studio's table).
     assert_eq!(limits(&["--torque-limit-nm", "motor"]), vec![120.0; 6]);
+    // `envelope`: the same peak on the motor's torque–speed line (no-load 20.944 rad/s):
+    // the walk's own motor check then finds every commanded torque on or under the line
+    // (margin ≥ 0.99: the check reads the rates after the step, the allocation before it).
+    let (code, out, err) = xtask(&[
+        "walk",
+        "--mode",
+        "balanced",
+        "--seconds",
+        "3",
+        "--json",
+        "--torque-limit-nm",
+        "envelope",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["torque_speed_envelope_no_load_radps"], 20.944);
+    for (j, e) in v["motor_check"]["joints"].as_object().expect("joints") {
+        let m = e["envelope_margin"].as_f64().expect("margin");
+        assert!(m >= 0.99, "{j}: envelope margin {m}");
+    }
     // A robot file's torque_limits_nm, unless the flag overrides it.
     let dir = std::env::temp_dir().join(format!("biped-limits-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");

@@ -218,7 +218,7 @@ impl Walker {
         let w_place = ramp(swing_phase - set.toe_off_phase, 0.05);
         let d_ref = lerp_periodic(&self.table.d_ref[stance], phase);
         let v_ref = lerp_periodic(&self.table.v_ref, phase);
-        let limit = set.torque_limit_nm;
+        let limit = crate::balance::limits::step_limits(set, &s.dyn_state.qd);
         let mut info = BalanceStep {
             q_ref: qr,
             qd_ref: qdr,

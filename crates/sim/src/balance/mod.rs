@@ -17,6 +17,7 @@
 pub mod alloc;
 mod clock;
 pub mod control;
+pub(crate) mod limits;
 pub mod params;
 pub mod push;
 pub mod record;

@@ -217,6 +217,11 @@ impl BalanceParams {
 pub struct BalanceSettings {
     /// Torque limit per joint, N·m (report: 100 N·m motors).
     pub torque_limit_nm: [f64; NJOINT],
+    /// The motors' no-load speed ω₀, rad/s: when set, each step's limit is the torque–speed
+    /// envelope τ_max (1 − |q̇_j|/ω₀) of a motor whose peak is `torque_limit_nm` (the line
+    /// `biped_sizing::Motor::available_torque_nm` checks; floored at 1 % of the peak so that
+    /// the allocation keeps a bound), instead of the constant peak.
+    pub envelope_no_load_radps: Option<f64>,
     /// Foot load that counts as a heel strike, N.
     pub strike_load_n: f64,
     /// Shortest time between two heel strikes (a step), as a fraction of the stride time.
@@ -250,6 +255,7 @@ impl Default for BalanceSettings {
     fn default() -> Self {
         BalanceSettings {
             torque_limit_nm: [crate::pd::DEFAULT_TORQUE_LIMIT_NM; NJOINT],
+            envelope_no_load_radps: None,
             strike_load_n: 30.0,
             min_step_fraction: 0.3,
             phase_blend_s: 0.1,
@@ -277,6 +283,14 @@ impl BalanceSettings {
     /// Checks every value.
     pub fn validate(&self) -> Result<(), SimError> {
         crate::pd::validate_torque_limits(&self.torque_limit_nm)?;
+        if let Some(w0) = self.envelope_no_load_radps
+            && !(w0.is_finite() && (0.1..=1e4).contains(&w0))
+        {
+            return Err(SimError::BadSetting {
+                field: "balance.envelope_no_load_radps".into(),
+                message: format!("must be a no-load speed in [0.1, 10000] rad/s, got {w0}"),
+            });
+        }
         if let Some(w) = &self.whole_body_qp {
             w.validate()?;
         }

@@ -101,6 +101,7 @@ pub fn summary_json(
         "trunk_pitch_max_error_deg": num(m.max_pitch_dev.to_degrees()),
         "torque_peak_nm": per_joint(m.torque_peak_nm, |x| x),
         "torque_limit_nm": per_joint(w.settings.torque_limit_nm, |x| x),
+        "torque_speed_envelope_no_load_radps": w.settings.envelope_no_load_radps,
         "commanded_over_limit_fraction": per_joint(m.commanded_over_limit_fraction(), |x| x),
         "demand_peak_nm": per_joint(m.demand_peak_nm, |x| x),
         "demand_over_limit_fraction": per_joint(m.demand_over_limit_fraction(), |x| x),
