@@ -235,7 +235,7 @@ pub fn setup(args: &Args) -> Result<Setup> {
         (None, false, Some((plan, _))) => {
             // A plan made for another robot needs forces on this one's trunk: plan afresh.
             if !biped_sim::balance::plan_fits(&walker, &plan) {
-                let c = biped_sim::balance::plan_check_level(&walker, &plan).map_err(bad)?;
+                let c = biped_sim::balance::plan_check_level(&walker, &plan);
                 eprintln!(
                     "the parameters track a planned stride made for another robot (it would need \
                      {:.0} N / {:.0} N / {:.1} N·m RMS on this one's trunk): planning this robot's stride",

@@ -85,9 +85,6 @@ fn base_link(out: &mut String, name: &str) {
 /// contact or gravity load reaches).
 const BASE_EFFORT: f64 = 1000.0;
 
-/// Motor limit of the leg joints when the robot file has none: the report's 100 N·m (§1.3).
-const REPORT_TORQUE_LIMIT_NM: f64 = 100.0;
-
 /// Writes one `<joint>`.
 fn joint(
     out: &mut String,
@@ -134,11 +131,8 @@ pub fn urdf(robot: &Robot) -> String {
          Gravity {} m/s^2 along -z. -->",
         robot.name, robot.gravity_mps2
     );
-    let effort = robot
-        .torque_limits_nm
-        .map_or([REPORT_TORQUE_LIMIT_NM; 3], |t| {
-            [t.hip_nm, t.knee_nm, t.ankle_nm]
-        });
+    let t = robot.torque_limits_or_report();
+    let effort = [t.hip_nm, t.knee_nm, t.ankle_nm];
     let _ = writeln!(out, "<robot name=\"{}\">", robot.name);
     let _ = writeln!(out, "  <link name=\"world\"/>");
     for name in ["base_x", "base_z"] {

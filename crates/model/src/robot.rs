@@ -74,7 +74,20 @@ pub struct TorqueLimits {
     pub ankle_nm: f64,
 }
 
+/// The report's motor: 100 N·m at every joint (§1.3), the limit wherever a robot file
+/// states none.
+pub const REPORT_TORQUE_LIMIT_NM: f64 = 100.0;
+
 impl TorqueLimits {
+    /// The same peak torque at every joint, N·m.
+    pub fn uniform(nm: f64) -> Self {
+        TorqueLimits {
+            hip_nm: nm,
+            knee_nm: nm,
+            ankle_nm: nm,
+        }
+    }
+
     /// The six planar joints' limits in the simulation's order (hip, knee, ankle of the
     /// right leg, then of the left).
     pub fn per_joint(&self) -> [f64; 6] {
@@ -254,6 +267,13 @@ impl Robot {
             }
         }
         Ok(())
+    }
+
+    /// The joint motors' peak torques: the file's `torque_limits_nm`, else the report's
+    /// 100 N·m motor at every joint ([`REPORT_TORQUE_LIMIT_NM`]).
+    pub fn torque_limits_or_report(&self) -> TorqueLimits {
+        self.torque_limits_nm
+            .unwrap_or(TorqueLimits::uniform(REPORT_TORQUE_LIMIT_NM))
     }
 
     /// Trunk + 2 × (thigh + shank + foot), kg.

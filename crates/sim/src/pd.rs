@@ -20,7 +20,7 @@ pub const NGAIN: usize = 2 * NJOINT;
 pub const JOINT_NAMES: [&str; NJOINT] =
     ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"];
 /// Default torque limit of every joint, N·m (the report's 100 N·m motor, §1.3).
-pub const DEFAULT_TORQUE_LIMIT_NM: f64 = 100.0;
+pub const DEFAULT_TORQUE_LIMIT_NM: f64 = biped_model::REPORT_TORQUE_LIMIT_NM;
 /// Gain bounds of the swarm, report §4.1: every gain in [0, 120].
 pub const GAIN_BOUNDS: (f64, f64) = (0.0, 120.0);
 

@@ -187,11 +187,7 @@ fn run(sw: &Sweep, v: &Variant, m: &mut Map<String, Value>) -> Result<(), (&'sta
         if let (Some(name), None) = (&ov.motor, &robot.torque_limits_nm)
             && let Some(mo) = sw.catalogue.motors.iter().find(|mo| &mo.name == name)
         {
-            robot.torque_limits_nm = Some(biped_model::TorqueLimits {
-                hip_nm: mo.peak_nm,
-                knee_nm: mo.peak_nm,
-                ankle_nm: mo.peak_nm,
-            });
+            robot.torque_limits_nm = Some(biped_model::TorqueLimits::uniform(mo.peak_nm));
         }
         let w = walk_of(&robot, req).map_err(|e| ("walk", e.to_string()))?;
         let d = &w.detail;

@@ -330,9 +330,8 @@ impl Sweep {
             .any(|p| p.name.starts_with("/torque_limits_nm/"))
             && robot.torque_limits_nm.is_none()
         {
-            let d = biped_sim::pd::DEFAULT_TORQUE_LIMIT_NM;
-            robot_json["torque_limits_nm"] =
-                serde_json::json!({"hip_nm": d, "knee_nm": d, "ankle_nm": d});
+            robot_json["torque_limits_nm"] = serde_json::to_value(robot.torque_limits_or_report())
+                .map_err(|e| ScenarioError::spec(origin, "robot", e.to_string()))?;
         }
         let params = crate::sweep::check::check_params(&spec, origin, &robot_json, &catalogue)?;
         crate::sweep::check::check_rest(&spec, origin, &params)?;

@@ -273,11 +273,10 @@ impl BalanceSettings {
     /// The defaults with `robot`'s joint torque limits (its `torque_limits_nm`), or the
     /// report's ±100 N·m where the robot file has none.
     pub fn for_robot(robot: &biped_model::Robot) -> Self {
-        let mut s = BalanceSettings::default();
-        if let Some(t) = &robot.torque_limits_nm {
-            s.torque_limit_nm = t.per_joint();
+        BalanceSettings {
+            torque_limit_nm: robot.torque_limits_or_report().per_joint(),
+            ..BalanceSettings::default()
         }
-        s
     }
 
     /// Checks every value.

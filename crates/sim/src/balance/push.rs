@@ -2,25 +2,26 @@
 //! `simbicon-anchor.md` §2): a horizontal force on the trunk's COM for 0.1 s, starting at
 //! mid-stance — the first moment after `after_s` in a right stance when the COM passes over
 //! the stance ankle (from behind it to over it: a stance already past its middle at
-//! `after_s` is skipped; until this session a state already past the ankle counted, and
-//! the default set was pushed at 5.00 s in its late stance). "Survived" = no fall nor divergence for `hold_s` after the push. The
-//! largest survived force is found by bisection (to `tol_n`) from one snapshot, so every
+//! `after_s` is skipped; before 2026-12-21 a state already past the ankle counted, and the
+//! default set was pushed at 5.00 s in its late stance, docs/walking.md item 20).
+//! "Survived" = no fall nor divergence for `hold_s` after the push. The largest survived
+//! force is found by bisection (to `tol_n`) from one snapshot, so every
 //! trial starts from the same state; survival need not be monotone in the force, so the
 //! result is the bisection's answer for this protocol, not a proof.
 //!
 //! One moment is one sample of a quantity that varies from stride to stride (the state at
-//! mid-stance differs a little each stride, and survival is not smooth in it): the default
-//! set survives 64 N·s forward at the first moment and 32–34 N·s at the next seven.
+//! mid-stance differs a little each stride, and survival is not smooth in it): the QP set
+//! survives 24.6–30.9 N·s forward and 26.6–50.0 N·s backward over eight successive moments.
 //! [`push_scan`] repeats the test at `n` successive right mid-stances (each bisected from
 //! its own snapshot, in parallel; every moment's result is independent of the thread
 //! count) and reports the smallest and the median survived push each way.
+
+use rayon::prelude::*;
 
 use crate::balance::control::{Walker, WalkerState};
 use crate::balance::params::BalanceParams;
 use crate::balance::run::{Push, Quiet, RunOptions, StepObserver};
 use crate::balance::walk::run_balanced_with;
-use rayon::prelude::*;
-
 use crate::plant::Workspace;
 
 /// Push-test settings.

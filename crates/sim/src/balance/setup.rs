@@ -136,21 +136,18 @@ impl Walker {
 pub fn plan_check_level(
     walker: &Walker,
     plan: &crate::stride::StridePlan,
-) -> Result<crate::stride::PlanCheck, SimError> {
-    let c = &walker.plant.contact;
+) -> crate::stride::PlanCheck {
     let level = ContactModel {
-        params: c.params,
-        ground: Ground::new(0.0, 0.0).map_err(|e| SimError::Contact(e.to_string()))?,
-        spheres: c.spheres,
+        ground: Ground::flat(),
+        ..walker.plant.contact
     };
-    Ok(plan.check(&walker.plant.model, &level))
+    plan.check(&walker.plant.model, &level)
 }
 
 /// Whether `plan` is consistent for `walker`'s robot ([`plan_check_level`]): its trunk
 /// force, recomputed on this robot's model, at most 1 N RMS (x, y) and 0.5 N·m (pitch). A
 /// plan made for another robot needs tens of newtons.
 pub fn plan_fits(walker: &Walker, plan: &crate::stride::StridePlan) -> bool {
-    plan_check_level(walker, plan).is_ok_and(|c| {
-        c.base_residual_rms[0].max(c.base_residual_rms[1]) <= 1.0 && c.base_residual_rms[2] <= 0.5
-    })
+    let c = plan_check_level(walker, plan);
+    c.base_residual_rms[0].max(c.base_residual_rms[1]) <= 1.0 && c.base_residual_rms[2] <= 0.5
 }

@@ -130,7 +130,7 @@ pub fn tuned_walker(
     let path = dir.join(rel);
     let plan = read_plan_file(&path)?;
     if !plan_fits(&walker, &plan) {
-        let c = plan_check_level(&walker, &plan)?;
+        let c = plan_check_level(&walker, &plan);
         return Err(bad(
             &path.display().to_string(),
             format!(
@@ -186,7 +186,7 @@ mod tests {
         for slope in [-2.0, 2.0, 5.0] {
             let w = qp_set_on_slope(&robot, slope).expect("fits on a slope");
             let plan = w.plan().expect("plan");
-            let c = plan_check_level(&w, plan).expect("check");
+            let c = plan_check_level(&w, plan);
             assert!(
                 c.base_residual_rms[0] <= 1.0,
                 "{slope}: {:?}",
@@ -242,41 +242,23 @@ mod tests {
         let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
         v["torque_limit_nm"] = serde_json::json!([120.0, 110.0, 90.0, 120.0, 110.0, 90.0]);
         let f = parse_tuned(&v.to_string(), "set.json").expect("limits");
+        let limits = |robot: &biped_model::Robot| {
+            let base = BalanceSettings::for_robot(robot);
+            let dir = fixture("");
+            tuned_walker(robot, GroundChoice::RubberSole, 0.0, &f, &dir, base)
+                .expect("walker")
+                .settings
+                .torque_limit_nm
+        };
         let mut robot = biped_model::Robot::default_robot().expect("robot");
-        let base = BalanceSettings::for_robot(&robot);
-        let w = tuned_walker(
-            &robot,
-            GroundChoice::RubberSole,
-            0.0,
-            &f,
-            &fixture(""),
-            base,
-        )
-        .expect("walker");
-        assert_eq!(
-            w.settings.torque_limit_nm,
-            [120.0, 110.0, 90.0, 120.0, 110.0, 90.0]
-        );
+        assert_eq!(limits(&robot), [120.0, 110.0, 90.0, 120.0, 110.0, 90.0]);
         // The robot file's limits are the hardware's: they win.
         robot.torque_limits_nm = Some(biped_model::TorqueLimits {
             hip_nm: 100.0,
             knee_nm: 100.0,
             ankle_nm: 80.0,
         });
-        let base = BalanceSettings::for_robot(&robot);
-        let w = tuned_walker(
-            &robot,
-            GroundChoice::RubberSole,
-            0.0,
-            &f,
-            &fixture(""),
-            base,
-        )
-        .expect("walker");
-        assert_eq!(
-            w.settings.torque_limit_nm,
-            [100.0, 100.0, 80.0, 100.0, 100.0, 80.0]
-        );
+        assert_eq!(limits(&robot), [100.0, 100.0, 80.0, 100.0, 100.0, 80.0]);
         // A non-physical limit in the file is refused, naming the file.
         v["torque_limit_nm"] = serde_json::json!([120.0, -1.0, 90.0, 120.0, 110.0, 90.0]);
         let e = parse_tuned(&v.to_string(), "set.json").expect_err("negative");
