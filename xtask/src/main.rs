@@ -19,17 +19,17 @@ mod pso_bench;
 mod report;
 mod reproduce;
 mod sizing;
+mod study;
 mod sweep;
 mod sweep_out;
 mod walk;
+mod walk_args;
 mod walk_balanced;
 mod walk_balanced_figures;
 mod walk_balanced_report;
-mod walk_balanced_studies;
 mod walk_figures;
 mod walk_plan;
 mod walk_plan_report;
-mod walk_setup;
 mod workspace;
 
 use std::process::ExitCode;
@@ -57,7 +57,7 @@ enum Cmd {
     Dyn(dynamics::Args),
     /// Export the planar 9-DOF model as URDF (docs/model.md).
     ExportUrdf(dynamics::UrdfArgs),
-    /// Export the planar model as MuJoCo MJCF with contacts, floor and motors (docs/mujoco.md).
+    /// Export the planar model as MuJoCo MJCF: limits, floor, contacts, motors, standing keyframe, sensors (docs/mujoco.md).
     ExportMjcf(mjcf::Args),
     /// Gait events, stance/stride statistics, cycles and Fig. 4.2 plots of an OpenSim IK file.
     Gait(gait::Args),
@@ -71,8 +71,10 @@ enum Cmd {
     Fuzz(fuzz::Args),
     /// Design sweep over robot variants: grid/Sobol/LHS, shards, resume, merge (docs/sweeps.md).
     Sweep(sweep::Args),
-    /// Walking simulation: PD tracking with online PSO gains (report §4.1, §4.3), report or supported mode.
-    Walk(walk::Args),
+    /// Walk: the free robot on its own (default), or the report's PD + PSO experiment (--mode report|supported).
+    Walk(Box<walk::Args>),
+    /// Studies behind the docs' tables (not a user's walk): the swarm presets on the walking cost.
+    Study(study::Args),
 }
 
 fn main() -> ExitCode {
@@ -97,6 +99,7 @@ fn main() -> ExitCode {
         Cmd::MakeFixtures(a) => make_fixtures::run(&a),
         Cmd::Sizing(a) => sizing::run(&a),
         Cmd::Walk(a) => walk::run(&a),
+        Cmd::Study(a) => study::run(&a),
         Cmd::Fuzz(a) => fuzz::run(&a),
         Cmd::Sweep(a) => sweep::run(&a),
     };

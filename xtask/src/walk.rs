@@ -12,255 +12,82 @@
 //! within 3 s, 73.57 s wall time) beside ours for both modes.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
-use biped_scenario::ScenarioError;
+use biped_scenario::walk::{WalkMode, WalkRequest, report_request};
 use biped_scenario::walk_report::{
-    ReportWalk, ReportWalkRequest, gbest_settled_s, near_best_fraction, report_walk,
-    report_walk_json,
+    ReportWalk, gbest_settled_s, near_best_fraction, report_walk, report_walk_json,
 };
 use biped_sim::{JOINT_NAMES, Mode, describe_fall};
 use serde_json::Value;
 
 use crate::cli::{self, bad};
 use crate::report::Report;
+use crate::walk_args::request_error;
 use crate::walk_figures::{fig_4_3, fig_4_4, filmstrip};
 
-/// Flags of `cargo xtask walk`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct Args {
-    /// `report` (free trunk, the report as written) or `supported` (trunk on residual actuators).
-    #[arg(long, default_value = "report")]
-    pub mode: String,
-    /// Gain tuning: `online` (the report's) or `snapshot` (parallel rollouts from one state).
-    #[arg(long, default_value = "online")]
-    pub pso: String,
-    /// Position update of the swarm: `printed` (eq. 4.3, x <- x + v_old) or `standard`.
-    #[arg(long, default_value = "printed")]
-    pub update: String,
-    /// Derivative of the PD law: `fd` (finite difference, the report's) or `measured`.
-    #[arg(long, default_value = "fd")]
-    pub derivative: String,
-    /// Simulated time, s (report: 10).
-    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
-    pub seconds: f64,
-    /// Seed of the swarm.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Window each particle is judged over, ms (report: 2).
-    #[arg(long, default_value_t = 2.0)]
-    pub window_ms: f64,
-    /// Snapshot scheme: live time advanced with the global best per iteration, ms.
-    #[arg(long, default_value_t = 200.0)]
-    pub advance_ms: f64,
-    /// Record every N-th step in the time series (1 = every 0.1 ms).
-    #[arg(long, default_value_t = 10)]
-    pub record_every: u64,
-    /// Output directory for series, gains and figures (none: JSON only).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Robot description (balanced mode; default: the embedded robot).
-    #[arg(long)]
-    pub robot: Option<PathBuf>,
-    /// Balanced mode: re-tune the balance parameters with the swarm first.
-    #[arg(long)]
-    pub tune: bool,
-    /// Balanced mode, with --tune: also judge every particle on ±2° slopes and trunk mass
-    /// ±20 % (the robustness cases; twice the rollouts).
-    #[arg(long)]
-    pub tune_robust: bool,
-    /// Balanced mode: tuned parameters file (default fixtures/walk/balanced.json).
-    #[arg(long)]
-    pub params: Option<PathBuf>,
-    /// Balanced mode: ground, `rubber` (Shore-A 80 sole, default) or `scone` (E = 2e6).
-    #[arg(long, default_value = "rubber")]
-    pub ground: String,
-    /// Balanced mode: ground slope, degrees (+ uphill).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub slope_deg: f64,
-    /// Balanced mode: joint-angle sensor noise, degrees RMS.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub noise_deg: f64,
-    /// Balanced mode: torque limit per joint, N·m: one value, six (hip, knee, ankle right,
-    /// then left), `motor` (the peak torque of `--motor`) or `envelope` (its torque–speed
-    /// envelope τ_peak (1 − |ω|/ω₀) at each step's joint rates) [default: the robot file's
-    /// `torque_limits_nm`, else 100]
-    #[arg(long)]
-    pub torque_limit_nm: Option<String>,
-    /// Balanced mode: find the largest survived 0.1 s pushes at mid-stance, both ways.
-    #[arg(long)]
-    pub push_test: bool,
-    /// Balanced mode, whole-body QP: bound each joint torque's change to this many N·m per
-    /// millisecond (a motor's torque bandwidth; default: the parameter file's, none)
-    #[arg(long)]
-    pub qp_torque_rate: Option<f64>,
-    /// Balanced mode: repeat the push test at this many successive right mid-stances (1–50)
-    /// and report each, the smallest and the median (one moment is one sample: the survived
-    /// push varies from stride to stride)
-    #[arg(long)]
-    pub push_scan: Option<usize>,
-    /// Balanced mode: run the robustness cases and print their table.
-    #[arg(long)]
-    pub robustness: bool,
-    /// Balanced mode: motor (fixtures/motors.json) the walk's torques and speeds are checked
-    /// against (default: the one `sizing` chooses for the default robot).
-    #[arg(long, default_value = crate::walk_balanced::DEFAULT_MOTOR)]
-    pub motor: String,
-    /// Balanced mode: compare the swarm presets on the walking tuning cost over this many
-    /// seeds (reduced budget; the docs/pso.md table) and print the table.
-    #[arg(long)]
-    pub pso_study: Option<u64>,
-    /// Balanced mode, with --tune: the horizontal pushes (N, 0.1 s) the swarm judges every
-    /// particle's recovery on, from the second snapshot (default "200,-200").
-    #[arg(long, default_value = "200,-200", allow_hyphen_values = true)]
-    pub tune_pushes_n: String,
-    /// Balanced mode, with --tune: apply those pushes at the push test's moment (the first
-    /// right mid-stance after one window) instead of at the second snapshot
-    #[arg(long)]
-    pub tune_pushes_mid_stance: bool,
-    /// Balanced mode: track this planned stride (a `stride_plan.json` written by
-    /// `--plan-stride --out DIR`) instead of the scaled human reference itself.
-    #[arg(long)]
-    pub plan: Option<PathBuf>,
-    /// Balanced mode: first plan the periodic stride closest to the human that this robot's
-    /// dynamics allow within its motors (Levenberg–Marquardt, about a minute), then track it.
-    #[arg(long)]
-    pub plan_stride: bool,
-    /// Balanced mode, with a plan: share (0–1) of the contact force in the computed torque
-    /// taken from the plan's sphere forces instead of the measured ones (default: the
-    /// parameters' own, 0 without a plan).
-    #[arg(long)]
-    pub planned_force_share: Option<f64>,
-    /// Balanced mode, with --tune: swarm size.
-    #[arg(long, default_value_t = 32)]
-    pub tune_particles: usize,
-    /// Balanced mode, with --tune: swarm iterations.
-    #[arg(long, default_value_t = 30)]
-    pub tune_iterations: usize,
-    /// Balanced mode, with --tune: keep the 12 reshaping coefficients as given (tune only
-    /// the gains and the balance parameters; e.g. when tracking a planned stride).
-    #[arg(long)]
-    pub tune_keep_shape: bool,
-    /// Balanced mode: allocate the torques by the whole-body QP (the loaded spheres' forces
-    /// chosen with the torques, the base rows exact, torque bounds and friction cones as
-    /// constraints) instead of computed torque with the measured force (default: the
-    /// parameters' own choice).
-    #[arg(long)]
-    pub whole_body_qp: bool,
-    /// Balanced mode: fade the reshaping of these joint kinds out over the swing
-    /// (`hip,knee,ankle`, any of them, or `none`), so that the swing leg tracks the plan or
-    /// the human itself (default: the parameter file's own choice, none without one).
-    #[arg(long)]
-    pub shape_swing_fade: Option<String>,
-    /// Balanced mode, with --tune: change cost weights, `name=value` separated by commas
-    /// (names: fall, speed, effort, limit, stride_time, pitch, worst_joint, stride_length;
-    /// the others keep `TuneConfig::standard`'s).
-    #[arg(long)]
-    pub tune_weights: Option<String>,
-    /// Balanced mode, with --tune: the rollout window, s (default 6; the second snapshot is
-    /// one window after the start, so a longer window also judges later steps).
-    #[arg(long)]
-    pub tune_window_s: Option<f64>,
-}
-
-impl Args {
-    pub(crate) fn defaults(mode: &str, pso: &str, seconds: f64) -> Self {
-        Args {
-            mode: mode.into(),
-            pso: pso.into(),
-            update: "printed".into(),
-            derivative: "fd".into(),
-            seconds,
-            seed: 1,
-            window_ms: 2.0,
-            advance_ms: 200.0,
-            record_every: 10,
-            out: None,
-            json: false,
-            robot: None,
-            tune: false,
-            tune_robust: false,
-            params: None,
-            ground: "rubber".into(),
-            slope_deg: 0.0,
-            noise_deg: 0.0,
-            torque_limit_nm: None,
-            push_test: false,
-            qp_torque_rate: None,
-            push_scan: None,
-            robustness: false,
-            motor: crate::walk_balanced::DEFAULT_MOTOR.into(),
-            pso_study: None,
-            tune_pushes_n: "200,-200".into(),
-            tune_pushes_mid_stance: false,
-            plan: None,
-            plan_stride: false,
-            planned_force_share: None,
-            tune_particles: 32,
-            tune_iterations: 30,
-            tune_keep_shape: false,
-            whole_body_qp: false,
-            shape_swing_fade: None,
-            tune_weights: None,
-            tune_window_s: None,
-        }
-    }
-}
+pub use crate::walk_args::Args;
 
 /// A finished walk with what it needs for outputs (`biped_scenario::walk_report`).
 pub(crate) type Run = ReportWalk;
 
-impl Args {
-    /// The library request of these flags.
-    fn request(&self) -> ReportWalkRequest {
-        ReportWalkRequest {
-            mode: self.mode.clone(),
-            pso: self.pso.clone(),
-            update: self.update.clone(),
-            derivative: self.derivative.clone(),
-            seconds: self.seconds,
-            seed: self.seed,
-            window_ms: self.window_ms,
-            advance_ms: self.advance_ms,
-            record_every: self.record_every,
-        }
-    }
-}
-
-/// Bad flags exit 2; a failure of the simulation itself exits 1.
-fn scenario_error(e: ScenarioError) -> anyhow::Error {
-    match e {
-        ScenarioError::Spec { .. } | ScenarioError::Invalid(_) => bad(e),
-        other => anyhow::Error::new(other),
-    }
-}
-
-fn simulate(args: &Args) -> Result<Run> {
-    report_walk(&args.request()).map_err(scenario_error)
+/// The report's experiment of a request.
+fn simulate(req: &WalkRequest) -> Result<Run> {
+    report_walk(&report_request(req), None).map_err(|e| request_error(e, None))
 }
 
 fn summary(r: &Run) -> Value {
     report_walk_json(r)
 }
 
-/// Runs `cargo xtask walk`.
+/// Reads a walk request file (`--request`): file, line and column in a JSON error.
+fn read_request(path: &Path) -> Result<WalkRequest> {
+    let text = biped_model::read_text(path)
+        .map_err(|e| bad(format!("--request {}: cannot read: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| {
+        bad(format!(
+            "--request {}: line {}, column {}: {e}",
+            path.display(),
+            e.line(),
+            e.column()
+        ))
+    })
+}
+
+/// Runs `cargo xtask walk`: the request of the flags (or of `--request FILE`), validated
+/// with errors naming the flag (or the file's field), printed (`--print-request`) or run.
 pub fn run(args: &Args) -> Result<()> {
-    if args.mode == "balanced" {
-        return crate::walk_balanced::run(args);
+    let (req, file) = match &args.request {
+        Some(path) => {
+            let given = args.walk_flags_given();
+            if let Some(f) = given.first() {
+                return Err(bad(format!(
+                    "--request {}: the file holds the whole walk; {f} cannot be given beside it \
+                     (only --out and --json)",
+                    path.display()
+                )));
+            }
+            (read_request(path)?, Some(path.as_path()))
+        }
+        None => (args.to_request()?, None),
+    };
+    req.validate("request")
+        .map_err(|e| request_error(e, file))?;
+    if args.print_request {
+        return cli::print_json(&serde_json::to_value(&req)?);
+    }
+    if req.mode == WalkMode::Balanced {
+        return crate::walk_balanced::run(args, &req, file);
     }
     // Without --out no series is written: record one row only, so that memory does not grow
     // with the walk's length (issue 13: 630 MB for 600 s before).
-    let mut a = args.clone();
-    if a.out.is_none() {
-        a.record_every = u64::MAX;
+    let mut req = req;
+    if args.out.is_none() {
+        req.record_every = u64::MAX;
     }
-    let args = &a;
-    let r = simulate(args)?;
+    let r = report_walk(&report_request(&req), None).map_err(|e| request_error(e, file))?;
     let s = summary(&r);
     if let Some(dir) = &args.out {
         write_outputs(&r, dir, "walk")?;
@@ -370,8 +197,17 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
         ("supported", "online"),
         ("supported", "snapshot"),
     ] {
-        let mut a = Args::defaults(mode, pso, seconds);
-        a.record_every = 50; // 5 ms rows keep the reproduce folder small
+        let a = WalkRequest {
+            mode: if mode == "report" {
+                WalkMode::Report
+            } else {
+                WalkMode::Supported
+            },
+            pso: Some(pso.into()),
+            seconds,
+            record_every: 50, // 5 ms rows keep the reproduce folder small
+            ..WalkRequest::default()
+        };
         let r = simulate(&a)?;
         let stem = format!("walk_{mode}_{pso}");
         write_outputs(&r, &dir, &stem)?;
@@ -382,9 +218,14 @@ pub fn reproduce(rep: &mut Report) -> Result<()> {
     // Window study (snapshot, supported): what the judging window does.
     let mut window_rows = Vec::new();
     for &w in windows {
-        let mut a = Args::defaults("supported", "snapshot", seconds);
-        a.window_ms = w;
-        a.record_every = 1000;
+        let a = WalkRequest {
+            mode: WalkMode::Supported,
+            pso: Some("snapshot".into()),
+            window_ms: Some(w),
+            seconds,
+            record_every: 1000,
+            ..WalkRequest::default()
+        };
         let r = simulate(&a)?;
         bar.inc(1);
         let rms = r.out.stats.rms_error_rad();

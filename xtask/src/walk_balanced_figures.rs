@@ -14,7 +14,7 @@ use biped_sim::balance::{BalanceRecorder, PushProtocol, RunOptions, push_moment,
 
 use crate::plot::{Figure, Panel, Series};
 use crate::walk::col;
-use crate::walk_balanced::BalancedRun;
+use biped_scenario::walk::FreeWalk;
 
 pub(crate) const HUMAN: [&str; 6] = [
     "hip_flexion_r",
@@ -57,7 +57,7 @@ fn cycle_mean(table: &Table, name: &str, foot: usize, t0: f64) -> Result<Option<
     Ok(Some(acc.iter().map(|s| s / ss.len() as f64).collect()))
 }
 
-fn cycle_figure(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Result<()> {
+fn cycle_figure(b: &FreeWalk, table: &Table, dir: &Path, stem: &str) -> Result<()> {
     let human = parse_storage(MEAN_STRIDE_STO, "mean_stride.sto", &ReadOptions::default())?;
     let settle = b.run.settle_s;
     let mut panels = Vec::new();
@@ -104,13 +104,13 @@ fn cycle_figure(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Resul
     Ok(())
 }
 
-fn torque_figure(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Result<()> {
+fn torque_figure(b: &FreeWalk, table: &Table, dir: &Path, stem: &str) -> Result<()> {
     let t = &table.time;
     let mut panels = Vec::new();
     for (j, name) in JOINT_NAMES.iter().enumerate() {
         let tau = col(table, &format!("tau_{name}_Nm"))?;
         let dem = col(table, &format!("demand_{name}_Nm"))?;
-        let lim = b.setup.walker.settings.torque_limit_nm[j];
+        let lim = b.built.walker.settings.torque_limit_nm[j];
         let (t0, t1) = (
             t.first().copied().unwrap_or(0.0),
             t.last().copied().unwrap_or(1.0),
@@ -141,11 +141,11 @@ fn torque_figure(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Resu
     Ok(())
 }
 
-fn push_figure(b: &BalancedRun, dir: &Path, stem: &str) -> Result<()> {
+fn push_figure(b: &FreeWalk, dir: &Path, stem: &str) -> Result<()> {
     let Some(p) = b.push else {
         return Ok(());
     };
-    let w = &b.setup.walker;
+    let w = &b.built.walker;
     let proto = PushProtocol::default();
     let Some(snap) = push_moment(w, &w.params, &w.initial_state(0.2), &proto) else {
         return Ok(());
@@ -207,7 +207,7 @@ fn push_figure(b: &BalancedRun, dir: &Path, stem: &str) -> Result<()> {
 }
 
 /// Every figure of a balanced walk.
-pub fn all(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Result<()> {
+pub fn all(b: &FreeWalk, table: &Table, dir: &Path, stem: &str) -> Result<()> {
     cycle_figure(b, table, dir, &format!("{stem}_cycle"))?;
     torque_figure(b, table, dir, &format!("{stem}_torques"))?;
     let fall = match b.run.fall {
@@ -215,7 +215,7 @@ pub fn all(b: &BalancedRun, table: &Table, dir: &Path, stem: &str) -> Result<()>
         None => "no fall".into(),
     };
     crate::walk_figures::filmstrip_of(
-        &b.setup.walker.plant.model,
+        &b.built.walker.plant.model,
         table,
         &fall,
         dir,

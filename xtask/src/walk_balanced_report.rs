@@ -6,19 +6,23 @@
 use anyhow::Result;
 use serde_json::Value;
 
-use crate::walk::Args;
-use crate::walk_balanced::{BalancedRun, simulate, summary, write_outputs};
+use biped_scenario::walk::{FreeWalk, TorqueLimitChoice, WalkRequest};
+
+use crate::walk_balanced::{simulate, summary, write_outputs};
 
 /// The balanced walk in `cargo xtask reproduce`, beside the report and supported modes.
 pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let quick = rep.quick;
     let claim_s = rep.number("sim.duration_s")?.f64()?;
     let dir = rep.out.clone();
-    let mut a = Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
-    a.record_every = 50;
-    a.push_test = !quick;
-    a.push_scan = (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN);
-    let main = simulate(&a, true)?;
+    let a = WalkRequest {
+        seconds: if quick { 2.0 } else { claim_s },
+        record_every: 50,
+        push_test: !quick,
+        push_scan: (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN),
+        ..WalkRequest::default()
+    };
+    let main = simulate(&a, true, None)?;
     write_outputs(&main, &dir, "walk_balanced")?;
     rep.summary("walk_balanced", summary(&main));
     let mut long = None;
@@ -26,20 +30,29 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let mut motor = None;
     if !quick {
         // The same set with the torque limits of the motor `sizing` chose (its peak).
-        let mut m = Args::defaults("balanced", "online", claim_s);
-        m.torque_limit_nm = Some("motor".into());
-        m.push_scan = Some(crate::walk_balanced::REPRODUCE_SCAN);
-        let r = simulate(&m, false)?;
+        let m = WalkRequest {
+            seconds: claim_s,
+            torque_limit_nm: Some(TorqueLimitChoice::Motor),
+            push_scan: Some(crate::walk_balanced::REPRODUCE_SCAN),
+            ..WalkRequest::default()
+        };
+        let r = simulate(&m, false, None)?;
         rep.summary("walk_balanced_motor_limits", summary(&r));
         motor = Some(r);
-        let mut b = Args::defaults("balanced", "online", 60.0);
-        b.record_every = 1000;
-        let r = simulate(&b, false)?;
+        let b = WalkRequest {
+            seconds: 60.0,
+            record_every: 1000,
+            ..WalkRequest::default()
+        };
+        let r = simulate(&b, false, None)?;
         rep.summary("walk_balanced_60s", summary(&r));
         long = Some(r);
-        let mut c = Args::defaults("balanced", "online", claim_s);
-        c.ground = "scone".into();
-        let r = simulate(&c, false)?;
+        let c = WalkRequest {
+            seconds: claim_s,
+            ground: Some("scone".into()),
+            ..WalkRequest::default()
+        };
+        let r = simulate(&c, false, None)?;
         rep.summary("walk_balanced_scone_ground", summary(&r));
         scone = Some(r);
     }
@@ -131,7 +144,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
             "one moment is one sample of a quantity that varies stride to stride (docs/walking.md item 20)",
         );
     }
-    let mc = &main.motor;
+    let mc = &main.motor_check.json();
     s.row(
         format!(
             "balanced: does {} hold the robot's own walk?",
@@ -173,7 +186,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         s.row(
             format!(
                 "balanced within the chosen motor's peak ({} N·m): walk; pushes at {} mid-stances, smallest / median, forward | backward (N·s)",
-                m.setup.walker.settings.torque_limit_nm[0],
+                m.built.walker.settings.torque_limit_nm[0],
                 sc.moments.len()
             ),
             "≥ 50 (issue 10's aim)",
@@ -207,7 +220,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
 }
 
 /// One line on how a walk ended: the fall, the stop, or the time walked.
-pub(crate) fn verdict(b: &BalancedRun) -> String {
+pub(crate) fn verdict(b: &FreeWalk) -> String {
     match (&b.run.fall, &b.run.diverged) {
         (Some((t, r)), _) => format!("falls at {t:.2} s ({})", r.describe()),
         (None, Some((t, why))) => format!("stops at {t:.2} s: {why}"),

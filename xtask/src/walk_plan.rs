@@ -1,6 +1,6 @@
-//! `walk --mode balanced --plan-stride` / `--plan FILE`: the periodic stride closest to the
-//! scaled human that the robot's dynamics allow (`biped_sim::stride`), planned with a
-//! progress line and written as `stride_plan.json` (the plan), `stride_plan_summary.json`
+//! The files of a planned stride (`walk --plan-stride --out DIR`, `reproduce`): the periodic
+//! stride closest to the scaled human that the robot's dynamics allow (`biped_sim::stride`,
+//! planned by `biped_scenario::walk::plan_for`), written as `stride_plan.json` (the plan), `stride_plan_summary.json`
 //! (how far from the human, how consistent), `stride_plan.sto` (the nine coordinates,
 //! angles in degrees, the planned sphere forces, joint torques and trunk residuals) and
 //! `stride_plan.{svg,png}` (angles against the human band, torques, forces) in `--out`.
@@ -10,7 +10,7 @@ use std::path::Path;
 use anyhow::Result;
 use biped_gait::{Table, WriteOptions, write_storage};
 use biped_sim::balance::Walker;
-use biped_sim::stride::{PlanFile, PlanSettings, PlanSummary, StridePlan, plan_stride};
+use biped_sim::stride::{PlanFile, PlanSummary, StridePlan};
 
 use crate::cli::{self, bad};
 
@@ -18,30 +18,6 @@ use crate::cli::{self, bad};
 pub fn read_plan(path: &Path) -> Result<StridePlan> {
     let f: PlanFile = cli::read_json(path, "--plan ")?;
     StridePlan::from_file(&f).map_err(|e| bad(format!("--plan {}: {e}", path.display())))
-}
-
-/// Plans the stride of the walker's robot on its ground within its torque limits with
-/// `settings` (progress on a terminal).
-pub fn plan_with(walker: &Walker, settings: &PlanSettings) -> Result<(StridePlan, PlanSummary)> {
-    let plant = &walker.plant;
-    let per_stage = settings.solver.max_iterations;
-    let bar = cli::progress(
-        (settings.solver.stages.len() * per_stage) as u64,
-        "planning the stride",
-    );
-    let out = plan_stride(
-        &plant.model,
-        &plant.contact,
-        &plant.target,
-        walker.settings.torque_limit_nm,
-        settings,
-        &mut |stage, it, cost| {
-            bar.set_position((stage * per_stage + it) as u64);
-            bar.set_message(format!("stage {stage} cost {cost:.4e}"));
-        },
-    )?;
-    bar.finish_and_clear();
-    Ok(out)
 }
 
 /// Writes `stride_plan.json`, `stride_plan_summary.json`, `stride_plan.sto` and the figure.
@@ -75,23 +51,6 @@ pub fn write_plan_files(
         .cloned()
         .fold(0.0, f64::max);
     plan_figure(plan, &q_net, limit, dir)
-}
-
-/// `--plan-stride`: plans with the default settings, writes the files into `out` when
-/// given, and says in one line how far the plan is from the human.
-pub fn plan_for(walker: &Walker, out: Option<&Path>) -> Result<StridePlan> {
-    let (plan, summary) = plan_with(walker, &PlanSettings::default())?;
-    if let Some(dir) = out {
-        write_plan_files(&plan, Some(&summary), walker, dir)?;
-    }
-    let d = summary.rms_joint_deviation_deg;
-    let r = summary.check.base_residual_rms;
-    eprintln!(
-        "stride plan: RMS from the human hip/knee/ankle R {:.1}/{:.1}/{:.1}, L {:.1}/{:.1}/{:.1} deg; \
-         trunk residual RMS {:.2} N, {:.2} N, {:.2} N·m; {:.0} s",
-        d[0], d[1], d[2], d[3], d[4], d[5], r[0], r[1], r[2], summary.wall_s
-    );
-    Ok(plan)
 }
 
 /// The plan at its nodes as a Storage table (SI; angles marked so that the writer puts

@@ -6,11 +6,11 @@
 
 use anyhow::Result;
 use biped_sim::balance::Walker;
-use biped_sim::stride::{PlanSettings, StridePlan};
+use biped_sim::stride::StridePlan;
 
 use crate::cli;
 use crate::walk_balanced_report::{number_cell, rms_cell, verdict};
-use crate::walk_plan::{plan_with, read_plan, write_plan_files};
+use crate::walk_plan::{read_plan, write_plan_files};
 
 /// `fixtures/walk/stride_plan.json`: the committed plan of the default robot on the
 /// default ground (made by `cargo xtask walk --mode balanced --plan-stride --out DIR`).
@@ -33,7 +33,8 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let (plan, summary) = if rep.quick {
         (committed.clone(), None)
     } else {
-        let (p, s) = plan_with(&walker, &PlanSettings::default())?;
+        let (p, s) =
+            biped_scenario::walk::plan_for(&walker, &mut crate::walk_balanced::Bars::default())?;
         (p, Some(s))
     };
     let dir = rep.out.clone();
@@ -197,13 +198,15 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
     use crate::walk_balanced::{simulate, summary, write_outputs};
     let quick = rep.quick;
     let claim_s = rep.number("sim.duration_s")?.f64()?;
-    let mut a =
-        crate::walk::Args::defaults("balanced", "online", if quick { 2.0 } else { claim_s });
-    a.params = Some(cli::fixture(cw.set));
-    a.record_every = 50;
-    a.push_test = !quick;
-    a.push_scan = (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN);
-    let main = simulate(&a, true)?;
+    let a = biped_scenario::walk::WalkRequest {
+        seconds: if quick { 2.0 } else { claim_s },
+        params: Some(cli::fixture(cw.set)),
+        record_every: 50,
+        push_test: !quick,
+        push_scan: (!quick).then_some(crate::walk_balanced::REPRODUCE_SCAN),
+        ..Default::default()
+    };
+    let main = simulate(&a, true, None)?;
     write_outputs(&main, &rep.out.clone(), cw.prefix)?;
     let sm = summary(&main);
     rep.summary(cw.prefix, sm.clone());
@@ -215,7 +218,7 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
         b.push_test = false;
         b.push_scan = None;
         b.record_every = 1000;
-        let r = simulate(&b, false)?;
+        let r = simulate(&b, false, None)?;
         rep.summary(&format!("{}_60s", cw.prefix), summary(&r));
         Some(r)
     };

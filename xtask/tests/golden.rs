@@ -9,6 +9,7 @@
 //! `BIPED_BLESS=1 cargo test -p xtask --test golden` and says in its commit which numbers
 //! moved and why.
 
+#[allow(dead_code)] // assert_bad is for the CLI tests
 mod common;
 
 use std::path::{Path, PathBuf};
@@ -27,17 +28,30 @@ fn blessing() -> bool {
     std::env::var_os("BIPED_BLESS").is_some_and(|v| v == "1")
 }
 
-/// Removes every field that measures the machine (`wall_s`, `…_wall_s`, `threads`),
+/// Removes every field that measures the machine (`wall_s`, `…_wall_s`, `threads`) and
+/// writes the checkout's own path as `$ROOT` (a fixture named by its absolute path),
 /// recursively.
 fn strip_machine(v: &mut Value) {
+    let root = format!(
+        "{}/",
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .expect("root")
+            .display()
+    );
+    normalise(v, &root);
+}
+
+fn normalise(v: &mut Value, root: &str) {
     match v {
+        Value::String(s) if s.contains(root) => *s = s.replace(root, "$ROOT/"),
         Value::Object(m) => {
             m.retain(|k, _| !(k == "wall_s" || k.ends_with("_wall_s") || k == "threads"));
             for x in m.values_mut() {
-                strip_machine(x);
+                normalise(x, root);
             }
         }
-        Value::Array(a) => a.iter_mut().for_each(strip_machine),
+        Value::Array(a) => a.iter_mut().for_each(|x| normalise(x, root)),
         _ => {}
     }
 }
@@ -143,6 +157,9 @@ fn ten_second_walks_of_every_committed_set_hold() {
     }
     let v = run_json(&["walk", "--mode", "balanced", "--seconds", "10", "--json"]);
     check_json("walk_10s/default.json", v);
+    // The free walk is the default mode (issue 24): no --mode, the same walk.
+    let v = run_json(&["walk", "--seconds", "10", "--json"]);
+    check_json("walk_10s/default.json", v);
 }
 
 /// The sweep example of the README (25 leg designs) and one shard of four of the
@@ -152,7 +169,11 @@ fn the_sweep_examples_tables_hold() {
     let tmp = std::env::temp_dir().join(format!("biped-golden-{}", std::process::id()));
     for (spec, stem, extra) in [
         ("fixtures/sweeps/legs.json", "legs", None),
-        ("fixtures/sweeps/motor_torque.json", "motor_torque", Some("1/4")),
+        (
+            "fixtures/sweeps/motor_torque.json",
+            "motor_torque",
+            Some("1/4"),
+        ),
     ] {
         let out = tmp.join(stem);
         let _ = std::fs::remove_dir_all(&out);

@@ -85,14 +85,6 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         );
     }
     assert_bad(
-        &["walk", "--mode", "balanced", "--tune-pushes-n", "200,1e9"],
-        "--tune-pushes-n",
-    );
-    assert_bad(
-        &["walk", "--mode", "balanced", "--tune-pushes-n", "200,x"],
-        "--tune-pushes-n",
-    );
-    assert_bad(
         &[
             "walk",
             "--mode",
@@ -121,10 +113,7 @@ fn balanced_bad_input_is_one_line_and_exit_2() {
         &["walk", "--mode", "balanced", "--motor", "no-such-motor"],
         "--motor",
     );
-    assert_bad(
-        &["walk", "--mode", "balanced", "--pso-study", "0"],
-        "--pso-study",
-    );
+    assert_bad(&["study", "pso-walk", "--seeds", "0"], "--seeds");
 }
 
 #[test]
@@ -226,7 +215,7 @@ fn plan_flags_bad_input_is_one_line_and_exit_2() {
             "--planned-force-share",
             "2",
         ],
-        "planned_force_share",
+        "--planned-force-share",
     );
     assert_bad(
         &[

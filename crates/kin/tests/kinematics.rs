@@ -67,7 +67,14 @@ fn report_example_printed_table_gives_the_other_pose() {
 fn example_knee_is_outside_its_range() {
     let chain = load("report_chain.json");
     let q = [0.0, FRAC_PI_3, 0.0, 0.0, FRAC_PI_3, 0.0, 0.0];
-    assert!(chain.fk(&q).is_ok());
+    // FK itself accepts it (the pose is finite; the range is a separate check).
+    let pose = chain
+        .fk(&q)
+        .unwrap_or_else(|e| panic!("fk refused the example: {e}"));
+    assert!(
+        pose.translation.iter().chain(pose.rotation.iter()).all(|x| x.is_finite()),
+        "{pose:?}"
+    );
     let v = chain.limit_violations(&q);
     assert_eq!(v.len(), 1);
     assert_eq!(v[0].index, 4);

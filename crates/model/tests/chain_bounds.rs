@@ -26,7 +26,10 @@ fn err(field: &str, x: f64) -> String {
 
 #[test]
 fn the_fixture_is_accepted() {
-    ChainDesc::from_json_str(&chain_json().to_string(), "chain.json").unwrap();
+    // Table 2.1 of the report: seven joints, the worked example's d1 = −5 (fixtures/README.md).
+    let c = ChainDesc::from_json_str(&chain_json().to_string(), "chain.json").unwrap();
+    assert_eq!(c.joints.len(), 7);
+    assert_eq!(c.joints[1].d, -5.0);
 }
 
 #[test]
@@ -54,7 +57,10 @@ fn values_at_the_bounds_are_accepted() {
     let mut v = chain_json();
     v["joints"][1]["a"] = serde_json::json!(MAX_CHAIN_LENGTH);
     v["joints"][1]["min_rad"] = serde_json::json!(-MAX_CHAIN_ANGLE_RAD);
-    ChainDesc::from_json_str(&v.to_string(), "chain.json").unwrap();
+    let c = ChainDesc::from_json_str(&v.to_string(), "chain.json").unwrap();
+    // Kept as given, not clamped.
+    assert_eq!(c.joints[1].a, MAX_CHAIN_LENGTH);
+    assert_eq!(c.joints[1].min_rad, -MAX_CHAIN_ANGLE_RAD);
 }
 
 #[test]

@@ -166,7 +166,10 @@ fn bad_topologies_and_restarts_are_typed_errors() {
     }
     let e = Swarm::new(b.clone(), cfg(Topology::Ring { k: 10 })).expect_err("k = m");
     assert!(e.to_string().contains("ring:10") && e.to_string().contains("1 <= k < number"));
-    assert!(Swarm::new(b.clone(), cfg(Topology::Ring { k: 9 })).is_ok());
+    // k = m − 1, the largest ring, is accepted.
+    if let Err(e) = Swarm::new(b.clone(), cfg(Topology::Ring { k: 9 })) {
+        panic!("ring:9 of 10 particles refused: {e}");
+    }
     for (text, want) in [
         ("star", Topology::Star),
         ("ring", Topology::Ring { k: 2 }),

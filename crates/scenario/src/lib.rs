@@ -22,5 +22,5 @@ pub(crate) fn json_num(x: f64) -> serde_json::Value {
     serde_json::Number::from_f64(x).map_or(serde_json::Value::Null, serde_json::Value::Number)
 }
 pub use sizing::{SizingRequest, SizingSummary, sizing_json, sizing_of};
-pub use walk::{WalkRequest, WalkSummary, walk_of};
+pub use walk::{WalkRequest, WalkSummary, walk, walk_of};
 pub use workspace::{WorkspaceRequest, WorkspaceSummary, workspace_of};

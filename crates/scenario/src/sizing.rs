@@ -191,7 +191,7 @@ pub fn sizing_options(
     };
     Ok(SizingOptions {
         safety_factor: req.safety_factor,
-        ankle_share: 0.5,
+        ankle_share: biped_sizing::DEFAULT_ANKLE_SHARE,
         catalogue,
         fea: report_fea()?,
     })

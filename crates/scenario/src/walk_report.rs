@@ -106,10 +106,24 @@ fn parse(args: &ReportWalkRequest) -> Result<(PlantConfig, WalkConfig), Scenario
     Ok((pc, cfg))
 }
 
-/// Runs one walk.
-pub fn report_walk(args: &ReportWalkRequest) -> Result<ReportWalk, ScenarioError> {
+/// Runs one walk, on the report's robot or on `robot` (the embedded human reference scaled
+/// to its height and mass, keeping cadence; the report's contact).
+pub fn report_walk(
+    args: &ReportWalkRequest,
+    robot: Option<&biped_model::Robot>,
+) -> Result<ReportWalk, ScenarioError> {
     let (pc, cfg) = parse(args)?;
-    let plant = Plant::with_config(pc)?;
+    let plant = match robot {
+        None => Plant::with_config(pc)?,
+        Some(r) => {
+            let model = biped_sim::Model::new(r).map_err(biped_sim::SimError::from)?;
+            let scaling = biped_gait::Scaling::to_robot(r, biped_gait::TimeScaling::KeepCadence);
+            let reference = biped_gait::ReferenceTrajectory::embedded(scaling)?;
+            let target = biped_sim::Target::new(&model, reference, pc.sink_m)?;
+            let contact = biped_sim::default_contact(&model)?;
+            Plant::new(model, contact, target, pc)?
+        }
+    };
     let mut rec = Recorder::new(&plant.target, args.record_every);
     let t0 = Instant::now();
     let out = walk(&plant, &cfg, &mut rec)?;

@@ -165,6 +165,11 @@ mod tests {
             .validate()
             .is_err()
         );
-        assert!(LossWeights::default().validate().is_ok());
+        // The report's weights (eq. 4.4: α = 1, β = 0.1) are valid and stay the default.
+        let d = LossWeights::default();
+        assert_eq!((d.alpha, d.beta), (1.0, 0.1));
+        if let Err(e) = d.validate() {
+            panic!("the report's weights are refused: {e}");
+        }
     }
 }

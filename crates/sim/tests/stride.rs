@@ -114,7 +114,10 @@ fn a_plan_file_with_bad_numbers_is_refused_with_the_field() {
         nodes: vec![vec![0.0; 4]; 9],
         forces_n: vec![[0.0; NF]; 4],
     };
-    assert!(StridePlan::from_file(&good).is_ok());
+    // The good file reads back to its own period and phase (a round trip, not only Ok).
+    let plan = StridePlan::from_file(&good).unwrap_or_else(|e| panic!("good plan refused: {e}"));
+    assert_eq!(plan.period_s, good.period_s);
+    assert_eq!(plan.to_file().left_phase, good.left_phase);
     let mut bad = good.clone();
     bad.period_s = f64::NAN;
     let e = StridePlan::from_file(&bad)

@@ -113,7 +113,7 @@ fn bench(c: &mut Criterion) {
     let robot = biped_model::Robot::default_robot().unwrap();
     let opt = SizingOptions {
         safety_factor: 1.4,
-        ankle_share: 0.5,
+        ankle_share: biped_sizing::DEFAULT_ANKLE_SHARE,
         catalogue: Catalogue::default_catalogue().unwrap(),
         fea: Fea {
             torque_nm: 80.0,

@@ -14,8 +14,10 @@
 //!   generalised forces; [`lumbar`]: the residuals with the measured lumbar motion;
 //! - [`robot`]: human walk → robot record; [`stats`]: per-joint numbers; [`summary`]: one run;
 //!   [`scale`]: geometric scaling of a body;
-//! - [`motor`]: the catalogue and the choice rule; [`structure`]: bracket stress scaling.
+//! - [`motor`]: the catalogue and the choice rule; [`duty`]: the motor check of a robot's own
+//!   motion (peak, thermal, envelope at every sample); [`structure`]: bracket stress scaling.
 
+pub mod duty;
 pub mod error;
 pub mod human;
 pub mod human3;
@@ -42,6 +44,7 @@ pub mod torque_check;
 pub mod tree_osim;
 pub mod tree_robot;
 
+pub use duty::{DUTY_RULE, DutyReport, JointDuty, MotorDuty};
 pub use error::SizingError;
 pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, TrunkParts};
 pub use human3::{Human3Id, Human3Inputs, human3_inverse_dynamics, run_human3};
@@ -67,7 +70,7 @@ pub use spline::SimmSpline;
 pub use stats::{JOINT_NAMES, JointStats, joint_stats, residual_peaks};
 pub use stats3::{JOINTS3, Sizing3, series_stats, size_robot3};
 pub use structure::{BracketMargin, PROOF_STRENGTH_316_MPA, bracket_margin};
-pub use summary::{Fea, Sizing, SizingOptions, size_robot};
+pub use summary::{DEFAULT_ANKLE_SHARE, Fea, Sizing, SizingOptions, size_robot};
 pub use torque_check::{Diff, TorqueCheck, torque_check};
 pub use tree_osim::{body_frame, tree_from_osim};
 pub use tree_robot::{BASE3, LEG3, planar_tree, robot_tree3, segment_inertia, tree_from_dh};

@@ -26,6 +26,11 @@ pub struct Fea {
     pub knee_stress_mpa: f64,
 }
 
+/// Share of the ankle plantar/dorsiflexion torque each of the two ankle-pitch motors carries
+/// (report §1.3: two motors in series inside the shank drive the ankle pitch, each carrying
+/// about half of its torque).
+pub const DEFAULT_ANKLE_SHARE: f64 = 0.5;
+
 /// Options of [`size_robot`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SizingOptions {

@@ -176,7 +176,7 @@ pub fn compute(args: &Args) -> Result<Outcome> {
     let catalogue = catalogue(args)?;
     let opt = SizingOptions {
         safety_factor: args.safety_factor,
-        ankle_share: 0.5,
+        ankle_share: biped_sizing::DEFAULT_ANKLE_SHARE,
         catalogue,
         fea: fea()?,
     };

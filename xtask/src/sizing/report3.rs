@@ -34,9 +34,13 @@ pub fn set_reproduce_motion(path: Option<PathBuf>) {
 fn own_walk(rep: &Report, opt: &SizingOptions) -> Result<(MotionOutcome, f64)> {
     let dir = rep.out.join("sizing_walk");
     let seconds = if rep.quick { 2.0 } else { 6.0 };
-    let mut a = crate::walk::Args::defaults("balanced", "online", seconds);
-    a.out = Some(dir.clone());
-    crate::walk::run(&a)?;
+    let req = biped_scenario::walk::WalkRequest {
+        seconds,
+        ..Default::default()
+    };
+    let b = crate::walk_balanced::simulate(&req, true, None)?;
+    crate::walk_balanced::write_outputs(&b, &dir, "walk_balanced")?;
+    crate::cli::write_json(&dir.join("walk.json"), &b.summary())?;
     let robot = biped_model::Robot::default_robot()?;
     Ok((
         size_motion(
@@ -204,7 +208,7 @@ pub fn reproduce3(rep: &mut Report, planar: &Sizing) -> Result<()> {
     let args = Args::defaults();
     let opt = SizingOptions {
         safety_factor: args.safety_factor,
-        ankle_share: 0.5,
+        ankle_share: biped_sizing::DEFAULT_ANKLE_SHARE,
         catalogue: catalogue(&args)?,
         fea: super::fea()?,
     };

@@ -364,7 +364,7 @@ pub fn check_rest(spec: &SweepSpec, origin: &str, params: &[Param]) -> Result<()
         ));
     }
     if let Some(w) = &a.walk {
-        w.validate(origin)?;
+        crate::walk::validate_sweep_walk(w, origin)?;
         if params.iter().any(|p| p.target == Target::GaitSpeed) {
             return Err(ScenarioError::spec(
                 origin,

@@ -1,0 +1,404 @@
+//! The rules of a [`WalkRequest`] (module [`super::request`]): the schema version, the
+//! fields each mode reads, every number's range (the bounds the CLI has always applied) and
+//! the fields that need another (`tune_robust` needs `tune`, `qp_torque_rate` the QP, …).
+//! Each error is a [`ScenarioError::Spec`] naming the field, its message starting with the
+//! value and saying what would be right; the CLI shows `field` as its flag (`--slope-deg`),
+//! Python as its keyword.
+
+use crate::error::ScenarioError;
+use crate::walk::request::{WALK_REQUEST_SCHEMA, WalkMode, WalkRequest};
+
+/// The cost weights the swarm knows (`TuneConfig::weights` then `extra_weights`).
+pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
+    "fall",
+    "speed",
+    "effort",
+    "limit",
+    "stride_time",
+    "pitch",
+    "worst_joint",
+    "stride_length",
+];
+
+impl WalkRequest {
+    /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
+    pub const FIELDS: [&'static str; 35] = [
+        "schema_version",
+        "mode",
+        "seconds",
+        "seed",
+        "record_every",
+        "pso",
+        "update",
+        "derivative",
+        "window_ms",
+        "advance_ms",
+        "robot",
+        "params",
+        "ground",
+        "slope_deg",
+        "noise_deg",
+        "torque_limit_nm",
+        "motor",
+        "plan",
+        "plan_stride",
+        "replan",
+        "planned_force_share",
+        "whole_body_qp",
+        "qp_torque_rate",
+        "shape_swing_fade",
+        "tune",
+        "tune_robust",
+        "tune_particles",
+        "tune_iterations",
+        "tune_keep_shape",
+        "tune_weights",
+        "tune_window_s",
+        "tune_pushes_n",
+        "tune_pushes_mid_stance",
+        "push_test",
+        "push_scan",
+    ];
+
+    /// The fields given that belong to the report's experiment (modes report, supported).
+    pub fn report_fields_given(&self) -> Vec<&'static str> {
+        let mut f = Vec::new();
+        let given = [
+            ("pso", self.pso.is_some()),
+            ("update", self.update.is_some()),
+            ("derivative", self.derivative.is_some()),
+            ("window_ms", self.window_ms.is_some()),
+            ("advance_ms", self.advance_ms.is_some()),
+        ];
+        f.extend(given.iter().filter(|g| g.1).map(|g| g.0));
+        f
+    }
+
+    /// The fields given that belong to the free walk (mode balanced).
+    pub fn free_fields_given(&self) -> Vec<&'static str> {
+        let given = [
+            ("robot", self.robot.is_some()),
+            ("params", self.params.is_some()),
+            ("ground", self.ground.is_some()),
+            ("slope_deg", self.slope_deg.is_some()),
+            ("noise_deg", self.noise_deg.is_some()),
+            ("torque_limit_nm", self.torque_limit_nm.is_some()),
+            ("motor", self.motor.is_some()),
+            ("plan", self.plan.is_some()),
+            ("plan_stride", self.plan_stride),
+            ("replan", self.replan),
+            ("planned_force_share", self.planned_force_share.is_some()),
+            ("whole_body_qp", self.whole_body_qp),
+            ("qp_torque_rate", self.qp_torque_rate.is_some()),
+            ("shape_swing_fade", self.shape_swing_fade.is_some()),
+            ("tune", self.tune),
+            ("tune_robust", self.tune_robust),
+            ("tune_particles", self.tune_particles.is_some()),
+            ("tune_iterations", self.tune_iterations.is_some()),
+            ("tune_keep_shape", self.tune_keep_shape),
+            ("tune_weights", self.tune_weights.is_some()),
+            ("tune_window_s", self.tune_window_s.is_some()),
+            ("tune_pushes_n", self.tune_pushes_n.is_some()),
+            ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
+            ("push_test", self.push_test),
+            ("push_scan", self.push_scan.is_some()),
+        ];
+        given.iter().filter(|g| g.1).map(|g| g.0).collect()
+    }
+
+    /// Checks every rule (module header); `origin` names the request in errors (a file's
+    /// path, `flags`, `walk()`).
+    pub fn validate(&self, origin: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, m: String| ScenarioError::spec(origin, field, m);
+        if self.schema_version != WALK_REQUEST_SCHEMA {
+            return Err(err(
+                "schema_version",
+                format!(
+                    "{}: this biped reads walk requests of schema_version {WALK_REQUEST_SCHEMA}",
+                    self.schema_version
+                ),
+            ));
+        }
+        if !(self.seconds.is_finite() && self.seconds > 0.0 && self.seconds <= 3600.0) {
+            return Err(err(
+                "seconds",
+                format!("{}: must be in (0, 3600]", self.seconds),
+            ));
+        }
+        if self.record_every == 0 {
+            return Err(err("record_every", "0: must be >= 1".into()));
+        }
+        let other = match self.mode {
+            WalkMode::Balanced => self.report_fields_given(),
+            WalkMode::Report | WalkMode::Supported => self.free_fields_given(),
+        };
+        if let Some(f) = other.first() {
+            let owner = if self.mode == WalkMode::Balanced {
+                "the report's experiment (mode report or supported)"
+            } else {
+                "the free walk (mode balanced)"
+            };
+            return Err(err(
+                f,
+                format!("is a setting of {owner}, not of mode {}", self.mode.name()),
+            ));
+        }
+        match self.mode {
+            WalkMode::Balanced => self.validate_free(origin),
+            WalkMode::Report | WalkMode::Supported => Ok(()),
+        }
+    }
+
+    fn validate_free(&self, origin: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, m: String| ScenarioError::spec(origin, field, m);
+        if let Some(s) = self.slope_deg
+            && !(s.is_finite() && s.abs() <= 20.0)
+        {
+            return Err(err("slope_deg", format!("{s}: must be within ±20°")));
+        }
+        if let Some(n) = self.noise_deg
+            && !(n.is_finite() && (0.0..=10.0).contains(&n))
+        {
+            return Err(err("noise_deg", format!("{n}: must be in [0, 10]")));
+        }
+        if let Some(g) = &self.ground {
+            crate::walk::ground_of(g).map_err(|m| err("ground", m))?;
+        }
+        if let Some(n) = self.push_scan
+            && !(1..=50).contains(&n)
+        {
+            return Err(err(
+                "push_scan",
+                format!("{n}: the number of mid-stances to push at must be 1–50"),
+            ));
+        }
+        if let Some(r) = self.qp_torque_rate
+            && !(r.is_finite() && (0.1..=1e4).contains(&r))
+        {
+            return Err(err(
+                "qp_torque_rate",
+                format!("{r}: the torque rate bound must be 0.1–10000 N·m per ms"),
+            ));
+        }
+        if let Some(s) = self.planned_force_share
+            && !(s.is_finite() && (0.0..=1.0).contains(&s))
+        {
+            return Err(err(
+                "planned_force_share",
+                format!("{s}: the share must be in [0, 1]"),
+            ));
+        }
+        if self.plan.is_some() && self.plan_stride {
+            return Err(err("plan_stride", "with `plan`: give one".into()));
+        }
+        if let Some(p) = &self.tune_pushes_n
+            && (p.len() > 8 || p.iter().any(|f| !(f.is_finite() && f.abs() <= 5000.0)))
+        {
+            return Err(err(
+                "tune_pushes_n",
+                format!("{p:?}: at most 8 pushes of at most 5000 N each"),
+            ));
+        }
+        self.validate_tune(origin)
+    }
+
+    fn validate_tune(&self, origin: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, m: String| ScenarioError::spec(origin, field, m);
+        if !self.tune {
+            let needs = [
+                ("tune_robust", self.tune_robust),
+                ("tune_weights", self.tune_weights.is_some()),
+                ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
+                ("tune_window_s", self.tune_window_s.is_some()),
+                ("tune_keep_shape", self.tune_keep_shape),
+                ("tune_particles", self.tune_particles.is_some()),
+                ("tune_iterations", self.tune_iterations.is_some()),
+                ("tune_pushes_n", self.tune_pushes_n.is_some()),
+            ];
+            if let Some((f, _)) = needs.iter().find(|n| n.1) {
+                return Err(err(f, "needs `tune`".into()));
+            }
+            return Ok(());
+        }
+        let p = self.tune_particles.unwrap_or(32);
+        let i = self.tune_iterations.unwrap_or(30);
+        if !(2..=1000).contains(&p) {
+            return Err(err("tune_particles", format!("{p}: need 2–1000 particles")));
+        }
+        if !(1..=10_000).contains(&i) {
+            return Err(err(
+                "tune_iterations",
+                format!("{i}: need 1–10000 iterations"),
+            ));
+        }
+        if let Some(w) = self.tune_window_s
+            && !(w.is_finite() && (0.5..=30.0).contains(&w))
+        {
+            return Err(err(
+                "tune_window_s",
+                format!("{w}: the rollout window must be 0.5–30 s"),
+            ));
+        }
+        if let Some(ws) = &self.tune_weights {
+            for (k, v) in ws {
+                if !TUNE_WEIGHT_NAMES.contains(&k.as_str()) {
+                    return Err(err(
+                        "tune_weights",
+                        format!(
+                            "unknown weight {k:?}; expected one of {}",
+                            TUNE_WEIGHT_NAMES.join(", ")
+                        ),
+                    ));
+                }
+                if !(v.is_finite() && (0.0..=1e6).contains(v)) {
+                    return Err(err(
+                        "tune_weights",
+                        format!("{k} = {v}: a weight must be finite and in [0, 1e6]"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::walk::request::{RobotSource, TorqueLimitChoice};
+
+    /// A request with every field given (values within their rules, mode aside).
+    fn full() -> WalkRequest {
+        WalkRequest {
+            pso: Some("snapshot".into()),
+            update: Some("standard".into()),
+            derivative: Some("measured".into()),
+            window_ms: Some(20.0),
+            advance_ms: Some(100.0),
+            robot: Some(RobotSource::File("r.json".into())),
+            params: Some("p.json".into()),
+            ground: Some("scone".into()),
+            slope_deg: Some(1.0),
+            noise_deg: Some(0.5),
+            torque_limit_nm: Some(TorqueLimitChoice::Values([
+                120.0, 110.0, 90.0, 120.0, 110.0, 90.0,
+            ])),
+            motor: Some("m".into()),
+            plan: Some("plan.json".into()),
+            plan_stride: true,
+            replan: true,
+            planned_force_share: Some(0.5),
+            whole_body_qp: true,
+            qp_torque_rate: Some(20.0),
+            shape_swing_fade: Some(Default::default()),
+            tune: true,
+            tune_robust: true,
+            tune_particles: Some(8),
+            tune_iterations: Some(2),
+            tune_keep_shape: true,
+            tune_weights: Some([("speed".to_string(), 2.0)].into()),
+            tune_window_s: Some(2.0),
+            tune_pushes_n: Some(vec![100.0]),
+            tune_pushes_mid_stance: true,
+            push_test: true,
+            push_scan: Some(3),
+            ..WalkRequest::default()
+        }
+    }
+
+    #[test]
+    fn fields_lists_every_serialized_field_and_the_request_round_trips() {
+        let r = full();
+        let v = serde_json::to_value(&r).expect("json");
+        let mut keys: Vec<&str> = v
+            .as_object()
+            .expect("object")
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        keys.sort();
+        let mut fields = WalkRequest::FIELDS.to_vec();
+        fields.sort();
+        assert_eq!(keys, fields);
+        let back: WalkRequest = serde_json::from_value(v).expect("round trip");
+        assert_eq!(back, r);
+        // Every field but the five common ones belongs to exactly one mode.
+        let modes = r.free_fields_given().len() + r.report_fields_given().len();
+        assert_eq!(modes, WalkRequest::FIELDS.len() - 5);
+    }
+
+    #[test]
+    fn the_default_is_the_free_walk_and_validates() {
+        let r = WalkRequest::default();
+        assert_eq!(r.mode, WalkMode::Balanced);
+        assert_eq!((r.seconds, r.seed, r.record_every), (10.0, 1, 10));
+        r.validate("t").expect("default validates");
+        // Defaults are not written: a default request is its four common fields and the
+        // schema version.
+        let v = serde_json::to_value(&r).expect("json");
+        assert_eq!(v.as_object().expect("object").len(), 5);
+    }
+
+    #[test]
+    fn each_rule_names_its_field() {
+        let field = |r: &WalkRequest| match r.validate("t") {
+            Err(ScenarioError::Spec { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        let mut r = full();
+        // The report's fields in the free walk, and the other way round.
+        assert_eq!(field(&r), "pso");
+        r.mode = WalkMode::Report;
+        assert_eq!(field(&r), "robot");
+        fn with(f: fn(&mut WalkRequest)) -> WalkRequest {
+            let mut r = WalkRequest::default();
+            f(&mut r);
+            r
+        }
+        let cases: [(fn(&mut WalkRequest), &str); 8] = [
+            (|r| r.slope_deg = Some(45.0), "slope_deg"),
+            (|r| r.noise_deg = Some(-1.0), "noise_deg"),
+            (|r| r.seconds = f64::NAN, "seconds"),
+            (|r| r.push_scan = Some(0), "push_scan"),
+            (|r| r.qp_torque_rate = Some(0.0), "qp_torque_rate"),
+            (|r| r.tune_robust = true, "tune_robust"),
+            (|r| r.schema_version = 2, "schema_version"),
+            (
+                |r| {
+                    r.plan = Some("p.json".into());
+                    r.plan_stride = true;
+                },
+                "plan_stride",
+            ),
+        ];
+        for (f, name) in cases {
+            assert_eq!(field(&with(f)), name);
+        }
+        let mut r = WalkRequest {
+            tune: true,
+            tune_weights: Some([("sped".to_string(), 1.0)].into()),
+            ..WalkRequest::default()
+        };
+        assert_eq!(field(&r), "tune_weights");
+        r.tune_weights = Some([("speed".to_string(), f64::INFINITY)].into());
+        assert_eq!(field(&r), "tune_weights");
+    }
+
+    #[test]
+    fn torque_limits_read_a_number_six_numbers_or_a_name() {
+        let p = |s: &str| serde_json::from_str::<TorqueLimitChoice>(s);
+        assert_eq!(
+            p("120").expect("one"),
+            TorqueLimitChoice::Values([120.0; 6])
+        );
+        assert_eq!(
+            p("[1,2,3,4,5,6]").expect("six"),
+            TorqueLimitChoice::Values([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+        );
+        assert_eq!(p("\"motor\"").expect("motor"), TorqueLimitChoice::Motor);
+        assert_eq!(p("\"envelope\"").expect("e"), TorqueLimitChoice::Envelope);
+        let e = p("[1,2]").expect_err("two").to_string();
+        assert!(e.contains("six numbers"), "{e}");
+        assert!(p("\"strong\"").is_err());
+    }
+}

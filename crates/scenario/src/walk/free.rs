@@ -1,0 +1,137 @@
+//! Running a built free walk (issue 10): the walk itself (semi-implicit Euler at 0.1 ms,
+//! `biped_sim::balance::run_balanced`), the motor check of its commanded torques at every
+//! step after the settling time (`biped_sizing::MotorDuty`: peak, thermal RMS, torque–speed
+//! envelope), the push test and the push scan when asked, the recorded series, and the JSON
+//! summary `walk --json` prints.
+
+use std::time::Instant;
+
+use biped_sim::balance::{
+    BalanceRecorder, BalanceRun, BalanceStep, PushProtocol, PushResult, PushScan, RunOptions,
+    StepObserver, Walker, WalkerState, push_scan, push_test, run_balanced, summary_json,
+};
+use biped_sim::{JOINT_NAMES, Workspace};
+use biped_sizing::{DutyReport, MotorDuty};
+use serde_json::{Value, json};
+
+use crate::error::ScenarioError;
+use crate::walk::build::BuiltWalker;
+use crate::walk::request::WalkRequest;
+
+/// Streams every step's commanded torques and joint rates into the motor check, and
+/// records the series when asked.
+struct Observer {
+    duty: MotorDuty<6>,
+    recorder: Option<BalanceRecorder>,
+    settle_s: f64,
+}
+
+impl StepObserver for Observer {
+    fn on_step(&mut self, w: &Walker, s: &WalkerState, i: &BalanceStep, ws: &Workspace) {
+        if let Some(r) = self.recorder.as_mut() {
+            r.on_step(w, s, i, ws);
+        }
+        if s.dyn_state.t < self.settle_s {
+            return;
+        }
+        let omega: [f64; 6] = std::array::from_fn(|j| s.dyn_state.qd[3 + j]);
+        self.duty.push(&i.alloc.tau, &omega);
+    }
+}
+
+/// A finished free walk.
+pub struct FreeWalk {
+    /// How it was built.
+    pub built: BuiltWalker,
+    /// What happened.
+    pub run: BalanceRun,
+    /// The recorded series (when asked).
+    pub table: Option<biped_gait::Table>,
+    /// The push test (when asked and the walk reached its moment).
+    pub push: Option<PushResult>,
+    /// The push scan (when asked and reached).
+    pub scan: Option<PushScan>,
+    /// The commanded torques against the motor.
+    pub motor_check: DutyReport,
+    /// Wall time of the walk itself, s.
+    pub wall_s: f64,
+}
+
+/// Walks a built walker as the request says; `record`: keep the series.
+pub fn run_free(
+    req: &WalkRequest,
+    built: BuiltWalker,
+    record: bool,
+) -> Result<FreeWalk, ScenarioError> {
+    let w = &built.walker;
+    let start = w.initial_state(0.2);
+    let mut opts = RunOptions::plain(req.seconds);
+    opts.noise_rad = req.noise_deg.unwrap_or(0.0).to_radians();
+    opts.seed = req.seed;
+    let mut obs = Observer {
+        duty: MotorDuty::new(built.motor.clone()),
+        recorder: record.then(|| BalanceRecorder::new(req.record_every.max(1), &start)),
+        settle_s: opts.settle_s,
+    };
+    let t0 = Instant::now();
+    let run = run_balanced(w, &start, &opts, &mut obs);
+    let wall_s = t0.elapsed().as_secs_f64();
+    let table = match obs.recorder {
+        Some(r) => Some(r.to_table("walk balanced")?),
+        None => None,
+    };
+    let motor_check = obs.duty.report(&JOINT_NAMES);
+    let push = if req.push_test {
+        push_test(w, &w.params, &start, &PushProtocol::default())
+    } else {
+        None
+    };
+    let scan = req
+        .push_scan
+        .and_then(|n| push_scan(w, &w.params, &start, &PushProtocol::default(), n));
+    Ok(FreeWalk {
+        built,
+        run,
+        table,
+        push,
+        scan,
+        motor_check,
+        wall_s,
+    })
+}
+
+impl FreeWalk {
+    /// The JSON summary (`walk --json`): the walk's numbers, the motor check and the push
+    /// scan when it ran.
+    pub fn summary(&self) -> Value {
+        let b = &self.built;
+        let mut v = summary_json(
+            &b.walker,
+            &self.run,
+            self.push.as_ref(),
+            &b.robot.name,
+            &b.params_source,
+            self.wall_s,
+        );
+        v["motor_check"] = self.motor_check.json();
+        if let Some(sc) = &self.scan {
+            v["push_scan"] = scan_json(sc);
+        }
+        v
+    }
+}
+
+/// The push scan's result: every moment, the smallest and the median each way.
+pub fn scan_json(sc: &PushScan) -> Value {
+    let moments: Vec<Value> = sc
+        .moments
+        .iter()
+        .map(|r| json!({"push_time_s": r.push_time_s, "forward_Ns": r.forward_ns, "backward_Ns": r.backward_ns}))
+        .collect();
+    json!({
+        "protocol": "the push test (0.1 s on the trunk COM, survived = 5 s walking after) at successive right mid-stances from 5 s on",
+        "moments": moments,
+        "min_Ns": {"forward": sc.min_ns[0], "backward": sc.min_ns[1]},
+        "median_Ns": {"forward": sc.median_ns[0], "backward": sc.median_ns[1]},
+    })
+}
