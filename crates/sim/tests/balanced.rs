@@ -244,3 +244,61 @@ fn the_push_scan_tests_successive_strides_the_same_for_any_thread_count() {
         assert!(a.min_ns[k] <= a.median_ns[k] && a.median_ns[k] <= max);
     }
 }
+
+#[test]
+fn a_walk_that_falls_before_settling_reports_its_tracking_up_to_the_fall() {
+    // A trunk five times heavier on the default set and ±100 N·m falls within 1 s, before
+    // the 2 s settling time: the summary gives the RMS over the steps walked (finite, not
+    // the 0.0 of no sample), equal to a second computation from the recorded series, and
+    // says which window it is.
+    let mut robot = biped_model::Robot::default_robot().expect("robot");
+    let dm = 4.0 * robot.segments.trunk.mass_kg;
+    robot.segments.trunk.mass_kg += dm;
+    robot.total_mass_kg += dm;
+    let w = balanced_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        0.0,
+        committed(),
+        BalanceSettings::for_robot(&robot),
+    )
+    .expect("walker");
+    // Second computation through the public observer: every step's joints against the
+    // human reference at the controller's clock (the metric's definition, module run.rs).
+    struct Sum {
+        e2: [f64; 6],
+        n: u64,
+    }
+    impl biped_sim::balance::StepObserver for Sum {
+        fn on_step(
+            &mut self,
+            w: &Walker,
+            s: &biped_sim::balance::WalkerState,
+            _: &biped_sim::balance::BalanceStep,
+            _: &biped_sim::Workspace,
+        ) {
+            let (qr, _, _) = w.plant.target.joints(s.clock_s);
+            for j in 0..6 {
+                self.e2[j] += (qr[j] - s.dyn_state.q[3 + j]).powi(2);
+            }
+            self.n += 1;
+        }
+    }
+    let start = w.initial_state(0.2);
+    let mut sum = Sum { e2: [0.0; 6], n: 0 };
+    let r = run_balanced(&w, &start, &RunOptions::plain(5.0), &mut sum);
+    let (t_fall, _) = r.fall.expect("falls");
+    assert!(t_fall < r.settle_s, "fell at {t_fall}");
+    assert_eq!(r.metrics.n, 0);
+    let (rms, window) = r.metrics.rms_error_reported();
+    assert!(window.contains("up to the fall"), "{window}");
+    assert_eq!(sum.n, r.metrics.n_all);
+    for j in 0..6 {
+        let second = (sum.e2[j] / sum.n as f64).sqrt();
+        assert!(rms[j].is_finite() && rms[j] > 0.0, "{j}: {}", rms[j]);
+        approx::assert_relative_eq!(rms[j], second, max_relative = 1e-12);
+    }
+    let v = biped_sim::balance::summary_json(&w, &r, None, "heavy", "test", 0.0);
+    assert_eq!(v["rms_deg_window"], window);
+    assert!(v["rms_deg"]["knee_r"].as_f64().expect("finite") > 0.0);
+}

@@ -61,6 +61,9 @@ pub struct BalanceMetrics {
     /// Steps counted (after the settling time).
     pub n: u64,
     pub(crate) sum_e2: [f64; NJOINT],
+    /// Steps counted from the start (the settling time included).
+    pub n_all: u64,
+    pub(crate) sum_e2_all: [f64; NJOINT],
     pub(crate) sum_pitch_e2: f64,
     /// Largest |joint error|, rad.
     pub max_e: [f64; NJOINT],
@@ -152,6 +155,23 @@ impl BalanceMetrics {
                 (s / self.n as f64).sqrt()
             }
         })
+    }
+
+    /// The RMS tracking error a summary reports, rad, and over which window: after the
+    /// settling time ([`Self::rms_error_rad`]); for a walk that fell before it, over the
+    /// steps up to the fall, flagged so (never a silent 0).
+    pub fn rms_error_reported(&self) -> ([f64; NJOINT], &'static str) {
+        if self.n > 0 {
+            (self.rms_error_rad(), "after the settling time")
+        } else if self.n_all > 0 {
+            let n = self.n_all as f64;
+            (
+                self.sum_e2_all.map(|s| (s / n).sqrt()),
+                "up to the fall (it fell before the settling time)",
+            )
+        } else {
+            ([f64::NAN; NJOINT], "no step walked")
+        }
     }
 
     /// RMS trunk-pitch deviation from the reference, rad.

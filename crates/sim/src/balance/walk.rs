@@ -138,13 +138,18 @@ pub fn run_balanced_with<O: StepObserver>(
             m.max_penetration_m = m.max_penetration_m.max(sp.depth_m);
         }
         let st = &s.dyn_state;
+        let (qr, _, _) = walker.plant.target.joints(s.clock_s);
+        m.n_all += 1;
+        for j in 0..NJOINT {
+            let e = qr[j] - st.q[3 + j];
+            m.sum_e2_all[j] += e * e;
+        }
         if st.t - t0 >= opts.settle_s {
             if !started {
                 started = true;
                 out.metrics_start_x = st.q[0];
             }
             m.n += 1;
-            let (qr, _, _) = walker.plant.target.joints(s.clock_s);
             let pr = match walker.plant.target.reference().pelvis(s.clock_s) {
                 Some((p, _, _)) => p[2],
                 None => 0.0,
