@@ -3,20 +3,31 @@
 
 1. Mass matrix D(q) and bias forces C(q, q̇)q̇ + G(q) (report eq. 3.26-3.27) at seeded random
    states: MuJoCo's mj_fullM / qfrc_bias against the `biped` package (relative <= 1e-9).
-2. Standing: both feet flat, pose q = 0. Ours: every sphere carries M·g/4 at the Hunt-Crossley
-   static depth (F/k)^(2/3) (eq. 3.28). MuJoCo: mj_inverse at q̈ = 0, q̇ = 0 gives the normal
-   forces at a given depth; we report them at our depth and bisect the hip height at which
-   they carry the weight (MuJoCo's standing depth).
-3. Optionally (--series FILE): replay a walk series from `cargo xtask walk --out DIR`
+2. Standing: the `standing` keyframe (spheres touching the floor), then both feet flat, pose
+   q = 0, pressed in. Ours: every sphere carries M·g/4 at the Hunt-Crossley static depth
+   (F/k)^(2/3) (eq. 3.28), k of the ground the MJCF was mapped from (its <custom> numerics).
+   MuJoCo: mj_inverse at q̈ = 0, q̇ = 0 gives the normal forces at a given depth; we report
+   them at our depth and bisect the hip height at which they carry the weight (MuJoCo's
+   standing depth).
+3. Drop test, the mapping's dynamic error: the robot upright, joints held at q = 0 by the same
+   PD in both simulators (3000 N·m/rad, 60 N·m·s/rad), released with the spheres touching
+   the floor and from 1 and 3 cm above it; deepest sphere's penetration at its peak and
+   between 0.5 and 0.6 s, ours (Hunt-Crossley, semi-implicit Euler at the MJCF's time step,
+   through biped.contact_forces and biped.forward_dynamics) against MuJoCo's.
+4. Optionally (--series FILE): replay a walk series from `cargo xtask walk --out DIR`
    (DIR/walk_series.csv) in MuJoCo for --seconds: the recorded joint torques as feedforward,
    plus the controller's PD law with the recorded gains on the difference to our trajectory
    (law 'ff+pd', default), or the PD law alone on the reference ('pd'), or the torques alone
    ('ff'); in the supported mode the trunk is held by the same residual spring-dampers as
    ours (biped_sim::ResidualGains::default()) on the recorded trunk reference. Reports how far MuJoCo's trajectory drifts from ours.
 
+The MJCF is exported with `--ground G` (`rubber`, the free walk's ground, or `scone`, the
+report-era ground of the report and supported modes); by default `scone` for a series with PD
+gains (report or supported mode) and `rubber` otherwise.
+
 Needs `pip install mujoco numpy` and the biped package in the same environment.
 Usage: python tools/check_mjcf.py [--states N] [--seed S] [--series walk_series.csv]
-       [--seconds 2] [--law ff+pd|pd|ff] [--xtask "cargo xtask"]
+       [--seconds 2] [--law ff+pd|pd|ff] [--ground rubber|scone] [--mjcf FILE] [--xtask "cargo xtask"]
 """
 
 import argparse
@@ -91,16 +102,30 @@ def normal_forces(mujoco, m, d, adr, q):
     return total, d.ncon, depth
 
 
+def mjcf_ground(m):
+    """The Hunt-Crossley numbers the MJCF's contact was mapped from (its <custom> numerics)."""
+    return {
+        "stiffness_n_per_m1_5": float(m.numeric("hc_stiffness_n_per_m1_5").data[0]),
+        "dissipation_s_per_m": float(m.numeric("hc_dissipation_s_per_m").data[0]),
+        "mu_dynamic": float(m.numeric("hc_mu_dynamic").data[0]),
+    }
+
+
 def check_standing(mujoco, biped, robot, m, d, adr):
     weight = robot.total_mass_kg * robot.gravity_mps2
+    mujoco.mj_resetDataKeyframe(m, d, m.key("standing").id)
+    mujoco.mj_forward(m, d)
+    r = robot.to_dict()["contact"]["radius_m"]
+    bottoms = [d.geom_xpos[m.geom(g).id][2] - r for g in ("r_heel", "r_toe", "l_heel", "l_toe")]
+    params = mjcf_ground(m)
     q = robot.standing_configuration()
-    ours = biped.contact_forces(q - np.r_[0, 1e-3, np.zeros(7)], robot=robot)  # probe k
+    ours = biped.contact_forces(q - np.r_[0, 1e-3, np.zeros(7)], robot=robot, params=params)  # probe k
     # Our static depth per sphere at M·g/4: δ = (F/k)^(2/3), with k from the probe (F = k δ^1.5).
     k = ours["normal_n"][0] / ours["depth_m"][0] ** 1.5
     depth_ours = (weight / 4 / k) ** (2 / 3)
     qs = q.copy()
     qs[1] -= depth_ours
-    c = biped.contact_forces(qs, robot=robot)
+    c = biped.contact_forces(qs, robot=robot, params=params)
     total_ours = c["normal_n"].sum()
     total_mj, ncon, _ = normal_forces(mujoco, m, d, adr, qs)
     lo, hi = 0.0, 0.05
@@ -113,12 +138,49 @@ def check_standing(mujoco, biped, robot, m, d, adr):
         else:
             hi = mid
     depth_mj = 0.5 * (lo + hi)
-    print("2. standing, q = 0 pose, feet flat:")
+    print(f"2. standing keyframe: lowest sphere {min(bottoms) * 1e3:+.2e} mm from the floor;"
+          f" q = 0 pose, feet flat, ground k = {k:.4e} N/m^1.5:")
     print(f"   ours:   depth {depth_ours * 1e3:.4f} mm per sphere, Σ F_N = {total_ours:.3f} N (weight {weight:.3f} N)")
     print(f"   MuJoCo at our depth: Σ F_N = {total_mj:.3f} N over {ncon} contacts "
           f"({(total_mj - total_ours) / total_ours * 100:+.2f} %)")
     print(f"   MuJoCo's standing depth: {depth_mj * 1e3:.4f} mm ({(depth_mj - depth_ours) / depth_ours * 100:+.2f} %)")
     return depth_ours, depth_mj
+
+
+DROP_KP, DROP_KD, DROP_S = 3000.0, 60.0, 0.6
+
+
+def drop_test(mujoco, biped, robot, m, d, adr):
+    params = mjcf_ground(m)
+    params.pop("mu_dynamic")  # friction plays no part when dropped upright
+    dt = m.opt.timestep
+    n = int(round(DROP_S / dt))
+    late = int(round(0.5 / dt))
+    pd = lambda q, qd: -DROP_KP * q[3:] - DROP_KD * qd[3:]  # noqa: E731
+    print(f"3. drop test, joints held at 0 (PD {DROP_KP:g} N·m/rad, {DROP_KD:g} N·m·s/rad), deepest sphere:")
+    for h in (0.0, 0.01, 0.03):
+        mujoco.mj_resetDataKeyframe(m, d, m.key("standing").id)
+        d.qpos[adr[1]] += h
+        mj = np.zeros(n)
+        for k in range(n):
+            d.ctrl[:] = pd(d.qpos[adr], d.qvel[adr])
+            mujoco.mj_step(m, d)
+            mj[k] = max([-d.contact[i].dist for i in range(d.ncon)] + [0.0])
+        q = robot.standing_configuration()
+        q[1] += h
+        qd = np.zeros(9)
+        ours = np.zeros(n)
+        for k in range(n):
+            c = biped.contact_forces(q, qd, robot=robot, params=params)
+            tau = c["Q"].copy()
+            tau[3:] += pd(q, qd)
+            qd = qd + dt * biped.forward_dynamics(q, qd, tau, robot=robot)
+            q = q + dt * qd
+            ours[k] = max(c["depth_m"].max(), 0.0)
+        print(f"   from {h * 100:.0f} cm: peak ours {ours.max() * 1e3:.2f} mm at {ours.argmax() * dt:.3f} s,"
+              f" MuJoCo {mj.max() * 1e3:.2f} mm at {mj.argmax() * dt:.3f} s;"
+              f" 0.5-0.6 s ours {ours[late:].min() * 1e3:.2f}-{ours[late:].max() * 1e3:.2f} mm,"
+              f" MuJoCo {mj[late:].min() * 1e3:.2f}-{mj[late:].max() * 1e3:.2f} mm")
 
 
 FREE_KP, FREE_KD = 300.0, 30.0
@@ -183,7 +245,7 @@ def replay(mujoco, m, d, adr, s, seconds, law):
             if fell_at is None and (abs(d.qpos[adr][2]) > np.radians(60) or d.qpos[adr][1] < 0.5 * q0[1]):
                 fell_at = tt1
     e = np.array([x[1] for x in err])
-    print(f"3. replay of {len(t)} recorded rows, {end - t0:.2f} s, law {law!r}"
+    print(f"4. replay of {len(t)} recorded rows, {end - t0:.2f} s, law {law!r}"
           f"{', trunk on the residual spring-dampers' if has_res else ''}:")
     print(f"   MuJoCo fell at {fell_at:.3f} s" if fell_at else "   MuJoCo did not fall")
     rms = np.sqrt((e**2).mean(axis=0))
@@ -201,6 +263,8 @@ def main():
     ap.add_argument("--series", help="walk series CSV (cargo xtask walk --out DIR → DIR/walk_series.csv)")
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--law", choices=["ff+pd", "pd", "ff"], default="ff+pd")
+    ap.add_argument("--ground", choices=["rubber", "scone"],
+                    help="ground of the exported MJCF (default: scone for a series with PD gains, else rubber)")
     ap.add_argument("--xtask", default="cargo xtask", help="command that runs xtask")
     a = ap.parse_args()
     import mujoco
@@ -208,18 +272,21 @@ def main():
     import biped
 
     robot = biped.Robot.default()
+    series = read_series(a.series) if a.series else None
     path = a.mjcf
     if path is None:
+        ground = a.ground or ("scone" if series is not None and "kp_" + JOINTS[0] in series else "rubber")
         path = os.path.join(tempfile.mkdtemp(), "biped.xml")
-        subprocess.run(shlex.split(a.xtask) + ["export-mjcf", "--out", path], cwd=ROOT, check=True)
+        subprocess.run(shlex.split(a.xtask) + ["export-mjcf", "--ground", ground, "--out", path], cwd=ROOT, check=True)
     m = mujoco.MjModel.from_xml_path(path)
     d = mujoco.MjData(m)
     adr = np.array([m.jnt_dofadr[m.joint(n).id] for n in NAMES])
     print(f"MuJoCo {mujoco.__version__}: {path}: nq {m.nq}, {m.nu} actuators, {m.ngeom} geoms")
     ok = check_terms(mujoco, biped, robot, m, d, adr, a.states, a.seed)
     check_standing(mujoco, biped, robot, m, d, adr)
-    if a.series:
-        replay(mujoco, m, d, adr, read_series(a.series), a.seconds, a.law)
+    drop_test(mujoco, biped, robot, m, d, adr)
+    if series is not None:
+        replay(mujoco, m, d, adr, series, a.seconds, a.law)
     print("PASS (dynamics terms)" if ok else f"FAIL (dynamics terms above {TOL:g})")
     sys.exit(0 if ok else 1)
 

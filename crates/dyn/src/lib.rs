@@ -40,6 +40,7 @@ mod error;
 mod integrate;
 mod kinematics;
 mod mass;
+mod mjcf;
 mod model;
 pub mod solve;
 mod urdf;
@@ -62,6 +63,10 @@ pub use kinematics::{
     point_jacobian, point_position, point_velocity,
 };
 pub use mass::{com_jacobian_dot, coriolis_matrix, mass_matrix, mass_matrix_body_sum};
+pub use mjcf::{
+    CAPSULE_SOLIMP, CAPSULE_SOLREF, LIMIT_SOLIMP, LIMIT_SOLREF, MJCF_TIMESTEP_S, MjcfGround,
+    MujocoContact, SOLIMP, mjcf, mujoco_contact, sole_height_m, sole_invweight0,
+};
 pub use model::{Body, COORD_NAMES, Model, NB, NJ, NQ, to_array};
-pub use urdf::urdf;
+pub use urdf::{leg_joint_limits, urdf};
 pub use validate::{Validation, validate};

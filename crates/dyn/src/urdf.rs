@@ -16,7 +16,9 @@
 //! (placeholders satisfying the triangle inequalities). The left leg mirrors the products
 //! (ours Ixz, Iyz change sign). Heel and toe spheres are collision geometry of the feet.
 //! The leg joints' `effort` is the robot file's `torque_limits_nm` (hip, knee, ankle), else
-//! the report's 100 N·m motor; the base's virtual joints carry a 1000 N (N·m) placeholder.
+//! the report's 100 N·m motor, and their `lower`/`upper` the leg chain's `hip_flexion`,
+//! `knee`, `ankle_flexion` ranges ([`leg_joint_limits`], as the MJCF); the base's virtual
+//! joints carry a 1000 N (N·m) placeholder effort and ±100 m, ±π ranges.
 
 use std::fmt::Write as _;
 
@@ -85,21 +87,49 @@ fn base_link(out: &mut String, name: &str) {
 /// contact or gravity load reaches).
 const BASE_EFFORT: f64 = 1000.0;
 
+/// Range (lower, upper) of the planar base's virtual joints: slides ±100 m, pitch ±π.
+const BASE_SLIDE_RANGE_M: (f64, f64) = (-100.0, 100.0);
+const BASE_PITCH_RANGE_RAD: (f64, f64) = (-std::f64::consts::PI, std::f64::consts::PI);
+
+/// Ranges (min, max) of the planar hip, knee and ankle, rad: the leg chain's `hip_flexion`,
+/// `knee` and `ankle_flexion` joints (same signs as our planar angles; the knee's [−π, 0] is
+/// flexion negative), or ±π for a chain without that joint name. Used by the URDF and the
+/// MJCF export alike.
+pub fn leg_joint_limits(robot: &Robot) -> [(f64, f64); 3] {
+    let find = |name: &str| {
+        robot
+            .leg_chain
+            .joints
+            .iter()
+            .find(|j| j.name == name)
+            .map(|j| (j.min_rad, j.max_rad))
+            .unwrap_or(BASE_PITCH_RANGE_RAD)
+    };
+    [find("hip_flexion"), find("knee"), find("ankle_flexion")]
+}
+
+/// Kind, axis, range and effort of one `<joint>`.
+struct JointSpec<'a> {
+    kind: &'a str,
+    axis: &'a str,
+    range: (f64, f64),
+    effort: f64,
+}
+
 /// Writes one `<joint>`.
 fn joint(
     out: &mut String,
     name: &str,
-    kind: &str,
     (parent, child): (&str, &str),
     xyz: [f64; 3],
-    axis: &str,
-    effort: f64,
+    spec: JointSpec<'_>,
 ) {
-    let (lo, hi) = if kind == "prismatic" {
-        (-100.0, 100.0)
-    } else {
-        (-std::f64::consts::PI, std::f64::consts::PI)
-    };
+    let JointSpec {
+        kind,
+        axis,
+        range: (lo, hi),
+        effort,
+    } = spec;
     let _ = writeln!(out, "  <joint name=\"{name}\" type=\"{kind}\">");
     let _ = writeln!(out, "    <parent link=\"{parent}\"/>");
     let _ = writeln!(out, "    <child link=\"{child}\"/>");
@@ -133,6 +163,19 @@ pub fn urdf(robot: &Robot) -> String {
     );
     let t = robot.torque_limits_or_report();
     let effort = [t.hip_nm, t.knee_nm, t.ankle_nm];
+    let range = leg_joint_limits(robot);
+    let base = |kind, axis, range| JointSpec {
+        kind,
+        axis,
+        range,
+        effort: BASE_EFFORT,
+    };
+    let hinge = |k: usize| JointSpec {
+        kind: "revolute",
+        axis: "0 -1 0",
+        range: range[k],
+        effort: effort[k],
+    };
     let _ = writeln!(out, "<robot name=\"{}\">", robot.name);
     let _ = writeln!(out, "  <link name=\"world\"/>");
     for name in ["base_x", "base_z"] {
@@ -141,30 +184,24 @@ pub fn urdf(robot: &Robot) -> String {
     joint(
         &mut out,
         "q1_x",
-        "prismatic",
         ("world", "base_x"),
         [0.0; 3],
-        "1 0 0",
-        BASE_EFFORT,
+        base("prismatic", "1 0 0", BASE_SLIDE_RANGE_M),
     );
     joint(
         &mut out,
         "q2_z",
-        "prismatic",
         ("base_x", "base_z"),
         [0.0; 3],
-        "0 0 1",
-        BASE_EFFORT,
+        base("prismatic", "0 0 1", BASE_SLIDE_RANGE_M),
     );
     link(&mut out, "trunk", &s.trunk, None);
     joint(
         &mut out,
         "q3_pitch",
-        "revolute",
         ("base_z", "trunk"),
         [0.0; 3],
-        "0 -1 0",
-        BASE_EFFORT,
+        base("revolute", "0 -1 0", BASE_PITCH_RANGE_RAD),
     );
     for (side, y, first) in [("r", -w, 4), ("l", w, 7)] {
         let thigh = format!("thigh_{side}");
@@ -174,31 +211,25 @@ pub fn urdf(robot: &Robot) -> String {
         joint(
             &mut out,
             &format!("q{}_hip_{side}", first),
-            "revolute",
             ("trunk", &thigh),
             [0.0, y, 0.0],
-            "0 -1 0",
-            effort[0],
+            hinge(0),
         );
         link(&mut out, &shank, &s.shank, None);
         joint(
             &mut out,
             &format!("q{}_knee_{side}", first + 1),
-            "revolute",
             (&thigh, &shank),
             [0.0, 0.0, -lt],
-            "0 -1 0",
-            effort[1],
+            hinge(1),
         );
         link(&mut out, &foot, &s.foot, Some((robot, true)));
         joint(
             &mut out,
             &format!("q{}_ankle_{side}", first + 2),
-            "revolute",
             (&shank, &foot),
             [0.0, 0.0, -ls],
-            "0 -1 0",
-            effort[2],
+            hinge(2),
         );
     }
     let _ = writeln!(out, "</robot>");

@@ -246,6 +246,7 @@ fn the_push_scan_tests_successive_strides_the_same_for_any_thread_count() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // joints by index, as the metric sums them
 fn a_walk_that_falls_before_settling_reports_its_tracking_up_to_the_fall() {
     // A trunk five times heavier on the default set and ±100 N·m falls within 1 s, before
     // the 2 s settling time: the summary gives the RMS over the steps walked (finite, not

@@ -80,6 +80,21 @@ impl GroundChoice {
     }
 }
 
+impl GroundChoice {
+    /// The Hunt–Crossley numbers of this ground for spheres of `radius_m`, as the MJCF
+    /// exporter takes them (`biped_dyn::mjcf`; the CLI's `export-mjcf` and Python's
+    /// `Robot.mjcf()` alike).
+    pub fn mjcf_ground(&self, radius_m: f64) -> Result<biped_dyn::MjcfGround, SimError> {
+        let p = self.params(radius_m)?;
+        Ok(biped_dyn::MjcfGround {
+            name: self.name(),
+            stiffness_n_per_m1_5: p.stiffness_n_per_m1_5,
+            dissipation_s_per_m: p.dissipation_s_per_m,
+            mu_dynamic: p.mu_dynamic,
+        })
+    }
+}
+
 /// The plant of a free walk of `robot` on `ground` inclined by `slope_rad`.
 pub fn balanced_plant(
     robot: &Robot,
