@@ -141,7 +141,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
             ),
             "≥ 50 (issue 10's aim)",
             crate::walk_balanced::scan_cell(sc),
-            "one moment is one sample of a quantity that varies stride to stride (docs/walking.md item 20)",
+            "one moment is one sample of a quantity that varies stride to stride (docs/walking-notebook.md item 20)",
         );
     }
     let mc = &main.motor_check.json();
@@ -191,7 +191,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
             ),
             "≥ 50 (issue 10's aim)",
             format!("{}; {}", verdict(m), crate::walk_balanced::scan_cell(sc)),
-            "`--torque-limit-nm motor`: the limits of the motor `sizing` chose instead of the report's 100 N·m (docs/walking.md item 20)",
+            "`--torque-limit-nm motor`: the limits of the motor `sizing` chose instead of the report's 100 N·m (docs/walking-notebook.md item 20)",
         );
     }
     if let Some(c) = &scone {

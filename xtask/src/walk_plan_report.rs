@@ -165,7 +165,7 @@ pub const PLANNED_WALK: CommittedWalk = CommittedWalk {
          tracking the planned stride instead of the human one, with half of the contact force \
          in its computed torque taken from the plan (the plan's push-off in double support); \
          tuned by the swarm in two stages. It walks with the human stride timing; the default \
-         set (section above) is the more robust one. docs/walking.md item 17.",
+         set (section above) is the more robust one. docs/walking-notebook.md item 17.",
     prefix: "walk_planned",
 };
 
@@ -183,7 +183,7 @@ pub const QP_WALK: CommittedWalk = CommittedWalk {
          rather than a 50/50 blend of planned and measured forces; the swarm's reshaping of \
          the knee and ankle targets acts in stance only (faded out over the swing, so the \
          swing leg tracks the plan itself). Tuned by the swarm. The set that tracks every \
-         joint within 5° of the human. docs/walking.md items 18–19.",
+         joint within 5° of the human. docs/walking-notebook.md items 18–19.",
     prefix: "walk_qp",
 };
 
@@ -270,7 +270,7 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
             ),
             "≥ 50 (aim)",
             crate::walk_balanced::scan_cell(sc),
-            "docs/walking.md item 20",
+            "docs/walking-notebook.md item 20",
         );
     }
     if let Some(r) = &long {

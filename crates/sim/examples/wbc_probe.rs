@@ -1,4 +1,4 @@
-//! Study harness for the whole-body QP walker (docs/walking.md item 18): `wbc_probe
+//! Study harness for the whole-body QP walker (docs/walking-notebook.md item 18): `wbc_probe
 //! PARAMS.json [SECONDS]` walks the default robot on the committed plan with the QP
 //! settings of the file (or the defaults) and prints a trace every 50 ms: state, joints
 //! against their targets, torques, foot loads, engaged spheres, planned and measured sphere

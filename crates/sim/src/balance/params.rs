@@ -337,7 +337,7 @@ mod tests {
     #[test]
     fn a_parameter_file_reads_back_bit_for_bit() {
         // The balanced walk is chaotic: one ulp in a gain moves a 10 s walk's speed by
-        // percents (docs/walking.md item 18), so a tuned file must read back exactly
+        // percents (docs/walking-notebook.md item 18), so a tuned file must read back exactly
         // (serde_json's `float_roundtrip`; without it the parser may be off by one ulp).
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for _ in 0..200 {

@@ -3,7 +3,7 @@
 //! mid-stance — the first moment after `after_s` in a right stance when the COM passes over
 //! the stance ankle (from behind it to over it: a stance already past its middle at
 //! `after_s` is skipped; before 2026-12-21 a state already past the ankle counted, and the
-//! default set was pushed at 5.00 s in its late stance, docs/walking.md item 20).
+//! default set was pushed at 5.00 s in its late stance, docs/walking-notebook.md item 20).
 //! "Survived" = no fall nor divergence for `hold_s` after the push. The largest survived
 //! force is found by bisection (to `tol_n`) from one snapshot, so every
 //! trial starts from the same state; survival need not be monotone in the force, so the

@@ -5,7 +5,7 @@
 //! torque, the whole-body QP's settings (module [`crate::balance::wbc`]) and the swing fade
 //! of the reshaping (module [`crate::balance::shape`]), and the torque limits it was tuned
 //! within (a set tuned at its limits is a controller for those motors: the QP set tuned at
-//! ±100 N·m falls with ±150, docs/walking.md item 20). Shared by the CLI and the Python
+//! ±100 N·m falls with ±150, docs/walking-notebook.md item 20). Shared by the CLI and the Python
 //! package, so that both replay a set the same way.
 //!
 //! Torque limits on replay: the caller's explicit choice (`walk --torque-limit-nm`), else
@@ -198,7 +198,7 @@ mod tests {
     #[test]
     fn the_committed_qp_set_replays_with_its_plan_qp_and_fade() {
         // fixtures/walk/balanced_qp.json names stride_plan.json, carries the QP's settings
-        // and fades the knees' and ankles' reshaping (docs/walking.md items 18–19).
+        // and fades the knees' and ankles' reshaping (docs/walking-notebook.md items 18–19).
         let robot = biped_model::Robot::default_robot().expect("robot");
         let w = qp_set_on(&robot).expect("walker");
         assert!(w.plan().is_some());
@@ -223,7 +223,7 @@ mod tests {
     #[test]
     fn a_plan_for_another_robot_is_refused_with_what_to_do() {
         // The default robot's plan on a robot with a 10 % heavier trunk needs tens of newtons
-        // on its trunk (docs/walking.md item 17: 5 N / 44 N / 2.7 N·m RMS), over the 1 N of
+        // on its trunk (docs/walking-notebook.md item 17: 5 N / 44 N / 2.7 N·m RMS), over the 1 N of
         // plan_fits.
         let mut robot = biped_model::Robot::default_robot().expect("robot");
         let dm = 0.1 * robot.segments.trunk.mass_kg;
