@@ -72,7 +72,10 @@ fn example_knee_is_outside_its_range() {
         .fk(&q)
         .unwrap_or_else(|e| panic!("fk refused the example: {e}"));
     assert!(
-        pose.translation.iter().chain(pose.rotation.iter()).all(|x| x.is_finite()),
+        pose.translation
+            .iter()
+            .chain(pose.rotation.iter())
+            .all(|x| x.is_finite()),
         "{pose:?}"
     );
     let v = chain.limit_violations(&q);
