@@ -208,6 +208,61 @@ pub fn step(
     Ok(())
 }
 
+/// One step of a one-evaluation method (explicit or semi-implicit Euler) whose terms
+/// D, C q̇, G are already in `data` at `state` ([`compute_terms`]) and whose generalised
+/// force `q_force` is given — the same arithmetic as [`step`] without evaluating the terms
+/// again, for a caller that needs them before the force is known (a controller reading the
+/// model at the step's state, `biped_sim::balance`). RK4 needs its own evaluations: refused.
+/// On error `state` is left unchanged.
+pub fn step_with_terms(
+    model: &Model,
+    data: &mut Data,
+    integ: &Integrator,
+    state: &mut State,
+    q_force: &[f64; NQ],
+) -> Result<(), DynError> {
+    let h = integ.dt;
+    let State { t, q, qd } = *state;
+    state.check_finite()?;
+    check_finite("Q", q_force, t)?;
+    data.q_force = *q_force;
+    let a1 = solve_accelerations(model, data, q_force).map_err(|e| match e {
+        DynError::NotPositiveDefinite { pivot, .. } => DynError::NotPositiveDefinite { pivot, t },
+        other => other,
+    })?;
+    let kinetic_j = kinetic_energy(model, data);
+    if kinetic_j.is_nan() || kinetic_j > integ.max_kinetic_energy_j {
+        return Err(DynError::EnergyRunaway {
+            t,
+            kinetic_j,
+            limit_j: integ.max_kinetic_energy_j,
+        });
+    }
+    let (q_new, qd_new) = match integ.method {
+        Method::ExplicitEuler => (axpy(&q, h, &qd), axpy(&qd, h, &a1)),
+        Method::SemiImplicitEuler => {
+            let v = axpy(&qd, h, &a1);
+            (axpy(&q, h, &v), v)
+        }
+        Method::Rk4 => {
+            return Err(DynError::BadSetting {
+                field: "method",
+                message: "step_with_terms takes one evaluation per step: explicit or \
+                          semi-implicit Euler, not RK4"
+                    .into(),
+            });
+        }
+    };
+    let next = State {
+        t: t + h,
+        q: q_new,
+        qd: qd_new,
+    };
+    next.check_finite()?;
+    *state = next;
+    Ok(())
+}
+
 /// Runs `n` steps; stops at the first error (state left at the last good step).
 pub fn run(
     model: &Model,

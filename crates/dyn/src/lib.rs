@@ -56,7 +56,7 @@ pub use energy::{angular_momentum_about_com, kinetic_energy, linear_momentum, po
 pub use error::DynError;
 pub use integrate::{
     DEFAULT_MAX_KINETIC_ENERGY_J, GeneralisedForce, Integrator, Method, NoForce, accelerations,
-    run, step,
+    run, step, step_with_terms,
 };
 pub use kinematics::{
     add_point_force, angle_jacobian, center_of_mass, kinematics, point_bias_acceleration,

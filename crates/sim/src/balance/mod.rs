@@ -14,7 +14,9 @@
 // Index loops over joints and coordinates read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod accel;
 pub mod alloc;
+mod allocator;
 mod clock;
 pub mod control;
 pub(crate) mod limits;
@@ -25,9 +27,11 @@ pub mod run;
 pub mod setup;
 pub mod shape;
 pub mod summary;
+mod targets;
 pub mod tracked;
 pub mod tune;
 pub mod tuned;
+pub mod view;
 pub mod walk;
 pub mod wbc;
 pub mod wbc_sets;
