@@ -81,6 +81,13 @@ pub struct Args {
         help_heading = "Free walk (mode balanced)"
     )]
     pub noise_deg: Option<f64>,
+    /// The controller's state: `oracle` (the plant's true state) or `sensors` (estimated
+    /// from joint encoders, the trunk IMU and the sole force sensors alone) [default: oracle].
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub estimator: Option<String>,
+    /// With `--estimator sensors`: the sensors' delay, ms [default: 0].
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub sensor_delay_ms: Option<f64>,
     /// Torque limit per joint, N·m: one value, six (hip, knee, ankle right, then left),
     /// `motor` (the peak of --motor) or `envelope` (its torque–speed line at each step's
     /// rates) [default: the robot file's torque_limits_nm, else the --params file's, else 100]
@@ -231,6 +238,8 @@ impl Args {
             ground: self.ground.clone(),
             slope_deg: self.slope_deg,
             noise_deg: self.noise_deg,
+            estimator: self.estimator.clone(),
+            sensor_delay_ms: self.sensor_delay_ms,
             torque_limit_nm: self
                 .torque_limit_nm
                 .as_deref()

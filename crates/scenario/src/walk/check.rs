@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 35] = [
+    pub const FIELDS: [&'static str; 37] = [
         "schema_version",
         "mode",
         "seconds",
@@ -38,6 +38,8 @@ impl WalkRequest {
         "ground",
         "slope_deg",
         "noise_deg",
+        "estimator",
+        "sensor_delay_ms",
         "torque_limit_nm",
         "motor",
         "plan",
@@ -82,6 +84,8 @@ impl WalkRequest {
             ("ground", self.ground.is_some()),
             ("slope_deg", self.slope_deg.is_some()),
             ("noise_deg", self.noise_deg.is_some()),
+            ("estimator", self.estimator.is_some()),
+            ("sensor_delay_ms", self.sensor_delay_ms.is_some()),
             ("torque_limit_nm", self.torque_limit_nm.is_some()),
             ("motor", self.motor.is_some()),
             ("plan", self.plan.is_some()),
@@ -160,6 +164,31 @@ impl WalkRequest {
             && !(n.is_finite() && (0.0..=10.0).contains(&n))
         {
             return Err(err("noise_deg", format!("{n}: must be in [0, 10]")));
+        }
+        match self.estimator.as_deref() {
+            None | Some("oracle") => {
+                if self.sensor_delay_ms.is_some() {
+                    return Err(err(
+                        "sensor_delay_ms",
+                        "needs `estimator`: \"sensors\"".into(),
+                    ));
+                }
+            }
+            Some("sensors") => {}
+            Some(e) => {
+                return Err(err(
+                    "estimator",
+                    format!("{e:?}: expected \"oracle\" (the plant's true state) or \"sensors\""),
+                ));
+            }
+        }
+        if let Some(d) = self.sensor_delay_ms
+            && !(d.is_finite() && (0.0..=10.0).contains(&d))
+        {
+            return Err(err(
+                "sensor_delay_ms",
+                format!("{d}: must be in [0, 10] ms"),
+            ));
         }
         if let Some(g) = &self.ground {
             crate::walk::ground_of(g).map_err(|m| err("ground", m))?;

@@ -16,6 +16,8 @@ fn full() -> WalkRequest {
         ground: Some("scone".into()),
         slope_deg: Some(1.0),
         noise_deg: Some(0.5),
+        estimator: Some("sensors".into()),
+        sensor_delay_ms: Some(1.0),
         torque_limit_nm: Some(TorqueLimitChoice::Values([
             120.0, 110.0, 90.0, 120.0, 110.0, 90.0,
         ])),

@@ -7,8 +7,9 @@
 use std::time::Instant;
 
 use biped_sim::balance::{
-    BalanceRecorder, BalanceRun, BalanceStep, PushProtocol, PushResult, PushScan, RunOptions,
-    StepObserver, Walker, WalkerState, push_scan, push_test, run_balanced, summary_json,
+    BalanceRecorder, BalanceRun, BalanceStep, EstimatorChoice, PushProtocol, PushResult, PushScan,
+    RunOptions, StepObserver, Walker, WalkerState, push_scan, push_test, run_balanced,
+    summary_json,
 };
 use biped_sim::{JOINT_NAMES, Workspace};
 use biped_sizing::{DutyReport, MotorDuty};
@@ -68,6 +69,12 @@ pub fn run_free(
     let mut opts = RunOptions::plain(req.seconds);
     opts.noise_rad = req.noise_deg.unwrap_or(0.0).to_radians();
     opts.seed = req.seed;
+    if req.estimator.as_deref() == Some("sensors") {
+        let dt = w.plant.dt();
+        opts.estimator = EstimatorChoice::Sensors {
+            delay_steps: (req.sensor_delay_ms.unwrap_or(0.0) * 1e-3 / dt).round() as usize,
+        };
+    }
     let mut obs = Observer {
         duty: MotorDuty::new(built.motor.clone()),
         recorder: record.then(|| BalanceRecorder::new(req.record_every.max(1), &start)),

@@ -202,6 +202,13 @@ pub struct WalkRequest {
     /// Joint-angle sensor noise, degrees RMS, in [0, 10] (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise_deg: Option<f64>,
+    /// The controller's state: `oracle` (the plant's true state, default: the committed
+    /// sets' walks) or `sensors` (estimated from the sensors alone, issue 23).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<String>,
+    /// With `estimator: sensors`: the sensors' delay, ms, in [0, 10] (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor_delay_ms: Option<f64>,
     /// Torque limits (default: the precedence of [`crate::walk::build_walker`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit_nm: Option<TorqueLimitChoice>,

@@ -19,11 +19,15 @@ pub mod alloc;
 mod allocator;
 mod clock;
 pub mod control;
+pub mod controller;
+pub mod estimator;
 pub(crate) mod limits;
 pub mod params;
 pub mod push;
 pub mod record;
 pub mod run;
+pub mod sensed;
+pub mod sensors;
 pub mod setup;
 pub mod shape;
 pub mod summary;
@@ -38,10 +42,15 @@ pub mod wbc_sets;
 
 pub use alloc::{AllocInput, AllocOutput, allocate_torques};
 pub use control::{BalanceStep, External, Walker, WalkerState};
+pub use controller::Controller;
 pub use params::{BalanceParams, BalanceSettings, NPARAM, PARAM_BOUNDS, PARAM_NAMES};
 pub use push::{PushProtocol, PushResult, PushScan, push_moment, push_scan, push_test};
 pub use record::BalanceRecorder;
-pub use run::{BalanceMetrics, BalanceRun, Push, Quiet, RunOptions, StepObserver, Strike};
+pub use run::{
+    BalanceMetrics, BalanceRun, EstimatorChoice, Push, Quiet, RunOptions, StepObserver, Strike,
+};
+pub use sensed::{EstimatorError, SensedLoop};
+pub use sensors::{SensorModel, Sensors, read_sensors};
 pub use setup::{
     GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness,
     plan_check_level, plan_fits,

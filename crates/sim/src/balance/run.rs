@@ -291,6 +291,8 @@ pub struct BalanceRun {
     pub settle_s: f64,
     /// Hip x when the metrics started, m.
     pub metrics_start_x: f64,
+    /// With the sensor-only controller: the estimator's error on the trunk velocity.
+    pub estimator_error: Option<crate::balance::sensed::EstimatorError>,
 }
 
 impl BalanceRun {
@@ -332,6 +334,22 @@ pub struct RunOptions {
     pub noise_rad: f64,
     /// Seed of the noise.
     pub seed: u64,
+    /// Where the controller's state comes from.
+    pub estimator: EstimatorChoice,
+}
+
+/// The controller's state source in a run (issue 23).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EstimatorChoice {
+    /// The plant's true state and contact (the walk of the unsplit controller, bit for bit).
+    #[default]
+    Oracle,
+    /// Only the sensors' readings (`balance::sensors`), estimated by
+    /// `balance::estimator`, delayed by this many 0.1 ms steps.
+    Sensors {
+        /// Sensor delay, steps.
+        delay_steps: usize,
+    },
 }
 
 impl RunOptions {
@@ -343,6 +361,7 @@ impl RunOptions {
             push: None,
             noise_rad: 0.0,
             seed: 0,
+            estimator: EstimatorChoice::Oracle,
         }
     }
 }

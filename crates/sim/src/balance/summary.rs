@@ -79,6 +79,13 @@ pub fn summary_json(
         "whole_body_qp": w.settings.whole_body_qp,
         "shape_swing_fade": w.settings.shape_swing_fade,
         "fallback_steps": m.fallback_steps,
+        "estimator": match r.estimator_error {
+            None => "oracle: the plant's true state (our walk's reference)",
+            Some(_) => "sensors only: stance-leg kinematics fused with the IMU (biped_sim::balance::estimator)",
+        },
+        "estimator_trunk_velocity_error_mps": r.estimator_error.map(|e| json!({
+            "rms": e.rms_mps().map(num), "max": e.max.map(num), "steps": e.n,
+        })).unwrap_or(Value::Null),
         "completed": r.survived(),
         "fell": r.fall.is_some(),
         "fall_time_s": r.fall.map(|f| num(f.0)).unwrap_or(Value::Null),

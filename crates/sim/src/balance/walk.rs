@@ -12,7 +12,10 @@ use rand_chacha::rand_core::{RngCore, SeedableRng};
 
 use crate::balance::control::{External, Walker, WalkerState};
 use crate::balance::params::BalanceParams;
-use crate::balance::run::{BalanceMetrics, BalanceRun, RunOptions, StepObserver, Strike};
+use crate::balance::run::{
+    BalanceMetrics, BalanceRun, EstimatorChoice, RunOptions, StepObserver, Strike,
+};
+use crate::balance::sensed::SensedLoop;
 use crate::fall::detect_fall;
 use crate::pd::NJOINT;
 use crate::plant::Workspace;
@@ -104,6 +107,15 @@ pub fn run_balanced_with<O: StepObserver>(
         metrics: BalanceMetrics::default(),
         settle_s: opts.settle_s,
         metrics_start_x: start.dyn_state.q[0],
+        estimator_error: None,
+    };
+    let mut sensed = match opts.estimator {
+        EstimatorChoice::Oracle => None,
+        EstimatorChoice::Sensors { delay_steps } => {
+            let mut w = walker.clone();
+            w.params = *params;
+            Some(SensedLoop::new(&w, opts.noise_rad, opts.seed, delay_steps))
+        }
     };
     let mut started = false;
     for _ in 0..n_steps {
@@ -118,7 +130,11 @@ pub fn run_balanced_with<O: StepObserver>(
         if let Some(nz) = &noise {
             (ext.angle_noise, ext.rate_noise) = nz.at(t);
         }
-        let info = match walker.step_with(params, ws, &mut s, &ext) {
+        let stepped = match sensed.as_mut() {
+            None => walker.step_with(params, ws, &mut s, &ext),
+            Some(l) => l.step(walker, ws, &mut s, &ext),
+        };
+        let info = match stepped {
             Ok(i) => i,
             Err(d) => {
                 out.diverged = Some((d.t, d.describe()));
@@ -201,5 +217,6 @@ pub fn run_balanced_with<O: StepObserver>(
     }
     out.last = s;
     out.metrics = m;
+    out.estimator_error = sensed.map(|l| l.error);
     out
 }
