@@ -49,7 +49,7 @@ pub use record::BalanceRecorder;
 pub use run::{
     BalanceMetrics, BalanceRun, EstimatorChoice, Push, Quiet, RunOptions, StepObserver, Strike,
 };
-pub use sensed::{EstimatorError, SensedLoop};
+pub use sensed::{EstimatorError, SensedLoop, SensedPlant};
 pub use sensors::{SensorModel, Sensors, read_sensors};
 pub use setup::{
     GroundChoice, balanced_plant, balanced_walker, gent_modulus_pa, hertz_stiffness,
