@@ -1,9 +1,11 @@
-//! Study harness for push recovery (docs/walking.md): `push_probe PARAMS.json FORCE_N|scan`
-//! replays a tuned set (its plan, QP and fade), pushes the trunk with FORCE_N for 0.1 s at
-//! the push test's moment and prints a trace every 20 ms: time, stance, hip speed, trunk
-//! pitch, COM ahead of the stance ankle, placement offset, joints, torques and saturation,
-//! foot loads and heel strikes, until a fall or 3 s after the push; `scan` runs the push
-//! test at eight successive right mid-stances instead and prints each and the minimum (`SECONDS`); `SLOPE_DEG` tilts the ground.
+//! Study harness for push recovery (docs/walking-notebook.md item 20): `push_probe
+//! PARAMS.json (FORCE_N | scan) [SECONDS] [SLOPE_DEG]` replays a tuned set (its plan, QP and
+//! fade), pushes the trunk with FORCE_N for 0.1 s at the push test's moment and prints a
+//! trace every 20 ms: time, stance, hip speed, trunk pitch, COM ahead of the stance ankle,
+//! placement offset, joints, torques and saturation, foot loads and heel strikes, until a
+//! fall or SECONDS (default 3) after the push; `scan` runs the push test at eight
+//! successive right mid-stances instead and prints each and the minimum. SLOPE_DEG tilts
+//! the ground. Arguments, not environment variables (issue 24).
 use biped_sim::balance::{
     BalanceSettings, BalanceStep, GroundChoice, Push, PushProtocol, RunOptions, StepObserver,
     WalkerState, push_moment, read_tuned, run_balanced, tuned_walker,
@@ -61,18 +63,23 @@ impl StepObserver for Trace {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let path = std::path::Path::new(args.get(1).ok_or("usage: push_probe PARAMS.json FORCE_N")?);
+    let usage = "usage: push_probe PARAMS.json (FORCE_N | scan) [SECONDS] [SLOPE_DEG]";
+    let path = std::path::Path::new(args.get(1).ok_or(usage)?);
+    let number = |i: usize, default: f64| -> Result<f64, String> {
+        match args.get(i) {
+            None => Ok(default),
+            Some(v) => v.parse().map_err(|_| format!("{v:?}: a number; {usage}")),
+        }
+    };
+    let seconds = number(3, 3.0)?;
+    let slope_deg = number(4, 0.0)?;
     let file = read_tuned(path)?;
     let robot = biped_model::Robot::default_robot()?;
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
     let w = tuned_walker(
         &robot,
         GroundChoice::RubberSole,
-        std::env::var("SLOPE_DEG")
-            .ok()
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(0.0)
-            .to_radians(),
+        slope_deg.to_radians(),
         &file,
         dir,
         BalanceSettings::default(),
@@ -105,12 +112,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map_err(|_| "FORCE_N: a number of newtons, or `scan`")?;
     let proto = PushProtocol::default();
     let snap = push_moment(&w, &w.params, &w.initial_state(0.2), &proto).ok_or("fell first")?;
-    let mut opts = RunOptions::plain(
-        std::env::var("SECONDS")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(3.0),
-    );
+    let mut opts = RunOptions::plain(seconds);
     opts.settle_s = 0.0;
     opts.push = Some(Push {
         start_s: snap.dyn_state.t,

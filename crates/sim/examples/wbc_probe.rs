@@ -1,19 +1,16 @@
 //! Study harness for the whole-body QP walker (docs/walking-notebook.md item 18): `wbc_probe
-//! PARAMS.json [SECONDS]` walks the default robot on the committed plan with the QP
-//! settings of the file (or the defaults) and prints a trace every 50 ms: state, joints
-//! against their targets, torques, foot loads, engaged spheres, planned and measured sphere
-//! loads. Overrides from the environment: `KP`, `KD` (all joints), `TKP`, `TKD` (trunk),
-//! `CD`, `CV`, `FOOT`, `NOSHAPE`; QP settings `WJ`, `WP`, `WC`, `WL`, `LKP`, `LKD`, `ENG`,
-//! `WCOM`, `CKP`, `CKD`, `WF`, `FF`, `FT`, `EVERY`; `NOQP` (computed torque), `NOPLAN`.
+//! SET.json [SECONDS] [PHASE0]` walks the default robot with a tuned-parameter file (its
+//! parameters, plan, planned-force share, QP settings and swing fade, read as `walk
+//! --params` reads them: `biped_sim::balance::read_tuned` / `tuned_walker`) and prints a
+//! trace every 50 ms: state, joints against their targets, torques, foot loads, engaged
+//! spheres, planned and measured sphere loads. A study changes a copy of the file (gains,
+//! QP weights; remove `whole_body_qp` for computed torque, `plan` for the human reference):
+//! settings live in files, not in environment variables (issue 24).
 use biped_sim::balance::{
-    BalanceParams, BalanceSettings, BalanceStep, GroundChoice, RunOptions, StepObserver,
-    WalkerState, WbcSettings, balanced_walker, embedded_plan, run_balanced,
+    BalanceSettings, BalanceStep, GroundChoice, RunOptions, StepObserver, WalkerState,
+    read_tuned, run_balanced, tuned_walker,
 };
 use biped_sim::{Workspace, balance::Walker};
-
-fn env(name: &str) -> Option<f64> {
-    std::env::var(name).ok().and_then(|v| v.parse().ok())
-}
 
 struct Trace(f64);
 
@@ -68,76 +65,23 @@ impl StepObserver for Trace {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let text = std::fs::read_to_string(&args[1])?;
-    let v: serde_json::Value = serde_json::from_str(&text)?;
-    let mut params: BalanceParams = serde_json::from_value(v["params"].clone())?;
+    let Some(path) = args.get(1).map(std::path::PathBuf::from) else {
+        return Err("usage: wbc_probe SET.json [SECONDS] [PHASE0]".into());
+    };
     let seconds: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3.0);
-    if let Some(k) = env("KP") {
-        params.kp = [k; 6];
-    }
-    if let Some(k) = env("KD") {
-        params.kd = [k; 6];
-    }
-    if let Some(k) = env("TKP") {
-        params.trunk_kp = k;
-    }
-    if let Some(k) = env("TKD") {
-        params.trunk_kd = k;
-    }
-    if let Some(k) = env("CD") {
-        params.c_d = k;
-    }
-    if let Some(k) = env("CV") {
-        params.c_v = k;
-    }
-    if env("NOSHAPE").is_some() {
-        params.shape = Default::default();
-    }
-    if let Some(k) = env("FOOT") {
-        params.foot_gain = k;
-    }
-    let mut w: WbcSettings = match v.get("whole_body_qp") {
-        Some(x) if !x.is_null() => serde_json::from_value(x.clone())?,
-        _ => WbcSettings::default(),
-    };
-    if let Some(e) = env("EVERY") {
-        w.every_steps = e as u32;
-    }
-    for (name, field) in [
-        ("WJ", &mut w.w_joint),
-        ("WP", &mut w.w_pitch),
-        ("WC", &mut w.w_contact),
-        ("WCOM", &mut w.w_com),
-        ("CKP", &mut w.com_kp),
-        ("CKD", &mut w.com_kd),
-        ("WF", &mut w.w_force),
-        ("WL", &mut w.w_landing),
-        ("ENG", &mut w.engage_n),
-        ("FF", &mut w.flat_from),
-        ("FT", &mut w.flat_to),
-        ("LKP", &mut w.landing_kp),
-        ("LKD", &mut w.landing_kd),
-    ] {
-        if let Some(x) = env(name) {
-            *field = x;
-        }
-    }
-    let mut settings = BalanceSettings {
-        planned_force_share: v["planned_force_share"].as_f64().unwrap_or(0.0),
-        ..BalanceSettings::default()
-    };
-    if let Some(f) = v.get("shape_swing_fade") {
-        settings.shape_swing_fade = serde_json::from_value(f.clone())?;
-    }
-    if env("NOQP").is_none() {
-        settings.whole_body_qp = Some(w);
-    }
+    let phase0: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.05);
+    let file = read_tuned(&path)?;
     let robot = biped_model::Robot::default_robot()?;
-    let mut walker = balanced_walker(&robot, GroundChoice::RubberSole, 0.0, params, settings)?;
-    if env("NOPLAN").is_none() {
-        walker = walker.with_plan(embedded_plan()?)?;
-    }
-    let start = walker.initial_state(0.05);
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    let walker = tuned_walker(
+        &robot,
+        GroundChoice::RubberSole,
+        0.0,
+        &file,
+        dir,
+        BalanceSettings::for_robot(&robot),
+    )?;
+    let start = walker.initial_state(phase0);
     let run = run_balanced(
         &walker,
         &start,
