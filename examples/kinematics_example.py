@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """The report's kinematics example (§2.1, eq. 2.4) from Python — a notebook as a script.
 
-Run from the repository root after `pip install crates/py`:
+Needs: the `biped` package (`pip install ./crates/py`) and numpy.
+Optional: matplotlib, for `--plot` only (`pip install matplotlib`); without it `--plot` is
+skipped with a one-line message and everything else runs.
+
+Run from the repository root:
 
     python examples/kinematics_example.py [--plot workspace.png]
 
@@ -60,8 +64,11 @@ def main():
     P = biped.fk_many(leg, Q)[:, :3, 3]
     print(f"fk_many of 30 000 random poses: ankle z from {P[:, 2].min():.3f} to {P[:, 2].max():.3f} m")
     if a.plot:
-        import matplotlib
-
+        try:
+            import matplotlib
+        except ImportError:
+            print(f"matplotlib is not installed: no figure ({a.plot}); pip install matplotlib to draw it")
+            return
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 

@@ -2,15 +2,20 @@
 """A walk of the default robot from Python, its figures drawn with matplotlib from the
 returned arrays — a notebook as a script.
 
-Run from the repository root after `pip install crates/py` (and `pip install matplotlib`):
+Needs: the `biped` package (`pip install ./crates/py`) and numpy.
+Optional: matplotlib, for the figure (`pip install matplotlib`); without it the results are
+printed and the figure is skipped with a one-line message.
+
+Run from the repository root:
 
     python examples/walk_example.py [--mode balanced] [--seconds 3] [--out walk.png]
 
-`biped.walk` runs biped-sim's walking simulation (report ch. 4: PD tracking of the scaled
-human gait, gains tuned online by the report's swarm). The mode is one of
-`biped.walk_modes()`; this example uses `balanced` by default: the free robot walking on its
-own (issue 10: no support, no residual; docs/walking.md). `--mode supported` shows the trunk
-held on the reference path by residual spring-dampers instead.
+`biped.walk` runs biped-sim's walking simulation in one of `biped.walk_modes()`. This
+example uses `balanced`, which is also walk()'s default: the free robot walking on its own
+(computed-torque balance controller, swarm-tuned; no support, no residual; docs/walking.md).
+`--mode supported` runs the report's experiment instead (ch. 4: PD tracking of the scaled
+human gait, gains tuned online by the report's swarm), the trunk held on the reference path
+by residual spring-dampers.
 """
 
 import argparse
@@ -33,8 +38,11 @@ def main():
           f"{s['distance_m']:.2f} m at {(s['mean_speed_mps'] or float('nan')):.3f} m/s (reference {s['reference_speed_mps']:.3f} m/s)")
     print("RMS tracking error (deg):", {k: round(v, 2) for k, v in s["rms_deg"].items()})
 
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError:
+        print(f"matplotlib is not installed: no figure ({a.out}); pip install matplotlib to draw it")
+        return
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

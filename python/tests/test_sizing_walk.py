@@ -87,7 +87,7 @@ def test_balanced_walk_equals_cli(cli):
 def test_a_tuned_set_walks_as_the_cli(cli):
     # A tuned-parameter file through Python: the QP set (its plan, whole-body QP settings
     # and swing fade) gives the CLI's walk to the last digit, and every joint within issue
-    # 10's 5 degrees RMS of the human (docs/walking.md item 19).
+    # 10's 5 degrees RMS of the human (docs/walking-notebook.md item 19).
     path = fixture_path("walk", "balanced_qp.json")
     out = cli("walk", "--mode", "balanced", "--seconds", "4", "--params", path, "--json")
     s = biped.walk(mode="balanced", seconds=4.0, params=path).summary
@@ -102,7 +102,7 @@ def test_a_tuned_set_walks_as_the_cli(cli):
 
 def test_a_tuned_set_walks_downhill_as_the_cli(cli):
     # On a -2 degree slope the QP set keeps its own plan (a plan's fit is checked on level
-    # ground, docs/walking.md item 20) and Python walks the CLI's case to the last digit.
+    # ground, docs/walking-notebook.md item 20) and Python walks the CLI's case to the last digit.
     path = fixture_path("walk", "balanced_qp.json")
     out = cli("walk", "--mode", "balanced", "--seconds", "3", "--params", path,
               "--slope-deg", "-2", "--json")

@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 
 import pytest
 
@@ -50,5 +51,7 @@ def test_sweep_bad_input(tmp_path):
         biped.sweep(str(bad))
     with pytest.raises(ValueError, match="--shard"):
         biped.sweep(LEGS, shard="4/4")
-    with pytest.raises(ValueError, match="cannot read"):
-        biped.sweep(os.path.join(ROOT, "no", "such.json"))
+    # A missing spec is FileNotFoundError naming the argument and the path (issue 24).
+    missing = os.path.join(ROOT, "no", "such.json")
+    with pytest.raises(FileNotFoundError, match=f"^spec: cannot read {re.escape(missing)}: "):
+        biped.sweep(missing)

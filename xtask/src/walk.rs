@@ -16,7 +16,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use biped_gait::{WriteOptions, write_storage};
-use biped_scenario::walk::{WalkMode, WalkRequest, report_request};
+use biped_scenario::walk::{WalkMode, WalkRequest, report_request, request_robot};
 use biped_scenario::walk_report::{
     ReportWalk, gbest_settled_s, near_best_fraction, report_walk, report_walk_json,
 };
@@ -87,7 +87,12 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.is_none() {
         req.record_every = u64::MAX;
     }
-    let r = report_walk(&report_request(&req), None).map_err(|e| request_error(e, file))?;
+    let robot = match &req.robot {
+        Some(_) => Some(request_robot(&req).map_err(|e| request_error(e, file))?),
+        None => None,
+    };
+    let r =
+        report_walk(&report_request(&req), robot.as_ref()).map_err(|e| request_error(e, file))?;
     let s = summary(&r);
     if let Some(dir) = &args.out {
         write_outputs(&r, dir, "walk")?;

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use biped_scenario::ScenarioError;
-use biped_scenario::walk::{RobotSource, TorqueLimitChoice, WalkMode, WalkRequest};
+use biped_scenario::walk::{PushSpec, RobotSource, TorqueLimitChoice, WalkMode, WalkRequest};
 use biped_sim::balance::SwingFade;
 
 use crate::cli::{self, bad};
@@ -143,6 +143,21 @@ pub struct Args {
     /// Find the largest survived 0.1 s pushes at mid-stance, both ways.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub push_test: bool,
+    /// A push on the trunk COM, `FORCE_N@START_S[:DURATION_S]` (+ forward; duration 0.1 s
+    /// by default); repeatable, at most 8.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        help_heading = "Free walk (mode balanced)"
+    )]
+    pub push: Vec<String>,
+    /// Pushes of --push-ns at this many moments spread over one stride, both ways (issue
+    /// 22's protocol: from 4 s, 0.1 s each, survived = no fall within 4 s): the share survived.
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub push_random: Option<usize>,
+    /// With --push-random: each push's impulse, N·s.
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub push_ns: Option<f64>,
     /// Repeat the push test at this many successive right mid-stances (1–50).
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub push_scan: Option<usize>,
@@ -187,6 +202,26 @@ fn parse_weights(list: &str) -> Result<std::collections::BTreeMap<String, f64>> 
         m.insert(key.to_string(), value);
     }
     Ok(m)
+}
+
+/// `--push FORCE_N@START_S[:DURATION_S]`.
+fn parse_push(text: &str) -> Result<PushSpec> {
+    let wrong = || {
+        bad(format!(
+            "--push {text:?}: expected FORCE_N@START_S[:DURATION_S], e.g. 150@5.2 or -200@6:0.2"
+        ))
+    };
+    let (f, rest) = text.split_once('@').ok_or_else(wrong)?;
+    let (t, d) = match rest.split_once(':') {
+        Some((t, d)) => (t, Some(d)),
+        None => (rest, None),
+    };
+    let num = |x: &str| x.trim().parse::<f64>().map_err(|_| wrong());
+    Ok(PushSpec {
+        force_n: num(f)?,
+        start_s: num(t)?,
+        duration_s: d.map(num).transpose()?.unwrap_or(0.1),
+    })
 }
 
 /// `--torque-limit-nm`: one value, six, `motor` or `envelope`.
@@ -270,6 +305,18 @@ impl Args {
             tune_window_s: self.tune_window_s,
             push_test: self.push_test,
             push_scan: self.push_scan,
+            push: if self.push.is_empty() {
+                None
+            } else {
+                Some(
+                    self.push
+                        .iter()
+                        .map(|p| parse_push(p))
+                        .collect::<Result<_>>()?,
+                )
+            },
+            push_random: self.push_random,
+            push_ns: self.push_ns,
             ..WalkRequest::default()
         };
         if let Some(s) = self.seconds {

@@ -199,6 +199,18 @@ fn print_line(b: &FreeWalk, s: &Value) {
             p.forward_ns, p.backward_ns, p.push_time_s
         );
     }
+    if let Some(sp) = &b.spread {
+        match sp {
+            Some(sp) => println!(
+                "pushes at {} moments over the stride ({:.3} s): survived {:.0} % forward, {:.0} % backward",
+                sp.moments.len(),
+                sp.stride_time_s,
+                100.0 * sp.share[0],
+                100.0 * sp.share[1]
+            ),
+            None => println!("pushes over the stride: the unpushed walk fell before the last push"),
+        }
+    }
     if let Some(sc) = &b.scan {
         println!("| push at (s) | forward (N·s) | backward (N·s) |\n|---|---|---|");
         for r in &sc.moments {

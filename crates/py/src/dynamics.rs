@@ -286,7 +286,13 @@ fn contact_forces<'py>(
         Some(o) => crate::vector(o, "qd", NQ, "q̇, same order as q")?,
         None => vec![0.0; NQ],
     };
-    let ground = biped_contact::Ground::new(ground_height_m, ground_slope_rad).py()?;
+    crate::args::finite("ground_height_m", ground_height_m)?;
+    crate::args::finite("ground_slope_rad", ground_slope_rad)?;
+    let ground = biped_contact::Ground::new(ground_height_m, ground_slope_rad).map_err(|e| {
+        value_error(format!(
+            "ground_height_m={ground_height_m}, ground_slope_rad={ground_slope_rad}: {e}"
+        ))
+    })?;
     let cm = biped_contact::ContactModel::new(&r.model, contact_params(params)?, ground).py()?;
     let mut data = Data::new(&r.model);
     biped_dyn::kinematics(&r.model, &mut data, &row(&q, 0), &row(&qd, 0));

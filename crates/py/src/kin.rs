@@ -98,8 +98,8 @@ fn fk_many<'py>(
 fn workspace<'py>(
     py: Python<'py>,
     robot_or_chain: &Bound<'py, PyAny>,
-    samples: usize,
-    seed: u64,
+    #[pyo3(from_py_with = crate::args::samples)] samples: usize,
+    #[pyo3(from_py_with = crate::args::seed)] seed: u64,
     voxel: Option<f64>,
     keep_points: bool,
 ) -> PyResult<Bound<'py, PyDict>> {

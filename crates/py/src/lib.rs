@@ -9,20 +9,27 @@
 //!   or over an (n × 9) trajectory, `contact_forces` (report eq. 3.26–3.29);
 //! - [`storage`]: OpenSim Storage files (`read_storage`, `write_storage`);
 //! - [`sizing`], [`walk`], [`pso`]: motor sizing, the walking simulation, the particle swarm;
-//! - [`sweep`]: design sweeps over robot variants (`sweep`, `sweep_variants`).
+//! - [`sweep`]: design sweeps over robot variants (`sweep`, `sweep_variants`);
+//! - [`args`]: the checks of integer, float and path arguments every binding shares.
 //!
 //! Errors: every library error becomes a Python exception carrying the library's own message
 //! (the text the CLI prints after `error:`): `ValueError` for bad input, `OSError` (or
-//! `FileNotFoundError`) when a file cannot be read. Array inputs are converted with
+//! `FileNotFoundError`) when a file cannot be read. A path argument is checked before the
+//! library reads it ([`args::readable_file`]: `FileNotFoundError` naming the argument and
+//! the path); integers and floats are checked in [`args`] (`ValueError` naming the
+//! argument). Array inputs must be real numbers (int, uint or float dtype; complex, bool,
+//! string and object arrays holding `None` are refused), are converted with
 //! `numpy.ascontiguousarray(x, dtype=float64)` and checked for shape and finiteness; the
 //! message names the argument and the expected shape. Nothing panics across the boundary
 //! (PyO3 turns a Rust panic into `pyo3_runtime.PanicException`; none is expected).
 
 use numpy::PyUntypedArrayMethods;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict, PyString};
 
+pub mod args;
+pub mod controller;
 pub mod dynamics;
 pub mod kin;
 pub mod pso;
@@ -32,19 +39,15 @@ pub mod storage;
 pub mod sweep;
 pub mod walk;
 
-/// Converts a library error into a Python exception with the same message: `OSError`
-/// (`FileNotFoundError` for a missing file) when an I/O error is in its source chain,
-/// otherwise `ValueError`.
+/// Converts a library error into a Python exception with the same message: the `OSError`
+/// subclass of its kind (`FileNotFoundError` for a missing file, `PermissionError`, …) when
+/// an I/O error is in its source chain, otherwise `ValueError`.
 pub fn to_py_err(e: &(dyn std::error::Error + 'static)) -> PyErr {
     let msg = e.to_string();
     let mut src: Option<&(dyn std::error::Error + 'static)> = Some(e);
     while let Some(s) = src {
         if let Some(io) = s.downcast_ref::<std::io::Error>() {
-            return if io.kind() == std::io::ErrorKind::NotFound {
-                PyFileNotFoundError::new_err(msg)
-            } else {
-                PyOSError::new_err(msg)
-            };
+            return args::os_error(io.kind(), msg);
         }
         src = s.source();
     }
@@ -77,24 +80,10 @@ pub struct Arr {
     pub shape: Vec<usize>,
 }
 
-/// Reads `obj` as a float64 array (lists, tuples, numpy arrays of any numeric dtype) and
-/// checks that every value is finite; `name` names the argument in errors.
+/// Reads `obj` as a float64 array (lists, tuples, numpy arrays of an integer or float
+/// dtype) and checks that every value is finite; `name` names the argument in errors.
 pub fn array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Arr> {
-    // Fast path: already a C-contiguous float64 numpy array.
-    let fast = obj
-        .extract::<numpy::PyReadonlyArrayDyn<'_, f64>>()
-        .ok()
-        .and_then(|ro| {
-            let shape = ro.shape().to_vec();
-            ro.as_slice().ok().map(|s| Arr {
-                data: s.to_vec(),
-                shape,
-            })
-        });
-    let arr = match fast {
-        Some(a) => a,
-        None => array_converted(obj, name)?,
-    };
+    let arr = real_array(obj, name)?;
     if let Some(i) = arr.data.iter().position(|v| !v.is_finite()) {
         return Err(value_error(format!(
             "{name}: value at flat index {i} is not finite ({}); every value must be a finite number",
@@ -104,25 +93,76 @@ pub fn array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Arr> {
     Ok(arr)
 }
 
-/// Any array-like through `numpy.ascontiguousarray(obj, dtype=float64)`.
+/// Reads `obj` as a float64 array of real numbers (non-finite values allowed): `None` is
+/// `TypeError`; a string, a complex, bool, string or date array, an object array holding
+/// `None` or a non-number, and a ragged list are `ValueError` naming `name`.
+pub fn real_array(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Arr> {
+    // Fast path: already a C-contiguous float64 numpy array.
+    if let Ok(ro) = obj.extract::<numpy::PyReadonlyArrayDyn<'_, f64>>()
+        && let Ok(s) = ro.as_slice()
+    {
+        return Ok(Arr {
+            data: s.to_vec(),
+            shape: ro.shape().to_vec(),
+        });
+    }
+    array_converted(obj, name)
+}
+
+/// "expected an array of numbers, got …" for `name`.
+fn not_numbers(obj: &Bound<'_, PyAny>, name: &str, detail: &str) -> PyErr {
+    value_error(format!(
+        "{name}: expected an array of numbers, got {}{detail}",
+        args::type_name(obj)
+    ))
+}
+
+/// Any array-like: `numpy.asarray(obj)`, its dtype checked (real numbers only), then
+/// `numpy.ascontiguousarray(a, dtype=float64)`.
 fn array_converted(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Arr> {
     let py = obj.py();
+    if obj.is_none() {
+        // numpy would read None as NaN (a 0-d array): say what was passed instead.
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected an array of numbers, got None"
+        )));
+    }
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        // numpy would parse "1.5" as a number.
+        return Err(not_numbers(obj, name, ""));
+    }
     let np = py.import("numpy")?;
-    let f64_dtype = np.getattr("float64")?;
-    let kwargs = PyDict::new(py);
-    kwargs.set_item("dtype", f64_dtype)?;
     let a = np
-        .call_method("ascontiguousarray", (obj,), Some(&kwargs))
-        .map_err(|e| {
-            value_error(format!(
-                "{name}: expected an array of numbers, got {} ({})",
-                obj.get_type()
-                    .name()
-                    .map(|n| n.to_string())
-                    .unwrap_or_else(|_| "?".into()),
-                e.value(py)
-            ))
-        })?;
+        .call_method1("asarray", (obj,))
+        .map_err(|e| not_numbers(obj, name, &format!(" ({})", e.value(py))))?;
+    let dtype = a.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    match kind.as_str() {
+        "f" | "i" | "u" => {}
+        "c" => {
+            return Err(value_error(format!(
+                "{name}: complex values (dtype {}) are not accepted; every value must be a real \
+                 number (pass x.real to drop the imaginary part)",
+                dtype.str()?
+            )));
+        }
+        "O" => check_objects(&a, name)?,
+        _ => {
+            return Err(not_numbers(
+                obj,
+                name,
+                &format!(
+                    " of dtype {} (every value must be a real number)",
+                    dtype.str()?
+                ),
+            ));
+        }
+    }
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", np.getattr("float64")?)?;
+    let a = np
+        .call_method("ascontiguousarray", (&a,), Some(&kwargs))
+        .map_err(|e| not_numbers(obj, name, &format!(" ({})", e.value(py))))?;
     let ro: numpy::PyReadonlyArrayDyn<'_, f64> = a.extract().map_err(|_| {
         value_error(format!(
             "{name}: could not be read as a float64 array (got {})",
@@ -135,6 +175,31 @@ fn array_converted(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Arr> {
         .map_err(|_| value_error(format!("{name}: array is not contiguous")))?
         .to_vec();
     Ok(Arr { data, shape })
+}
+
+/// The values of an object array (a list mixing numbers with other things) must be real
+/// numbers: `None` (which numpy would turn into NaN) and complex values are refused with
+/// their flat index.
+fn check_objects(a: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
+    let py = a.py();
+    let numbers = py.import("numbers")?;
+    let (real, complex) = (numbers.getattr("Real")?, numbers.getattr("Complex")?);
+    for (i, v) in a.call_method0("ravel")?.try_iter()?.enumerate() {
+        let v = v?;
+        if v.is_none() {
+            return Err(value_error(format!(
+                "{name}: value at flat index {i} is None; every value must be a finite number"
+            )));
+        }
+        if v.is_instance(&complex)? && !v.is_instance(&real)? {
+            return Err(value_error(format!(
+                "{name}: value at flat index {i} is complex ({}); every value must be a real \
+                 number",
+                v.repr()?
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Reads `obj` as a vector of exactly `n` values (1-D, or any shape with `n` elements is
@@ -195,6 +260,7 @@ fn _biped(m: &Bound<'_, PyModule>) -> PyResult<()> {
     storage::register(m)?;
     sizing::register(m)?;
     walk::register(m)?;
+    controller::register(m)?;
     sweep::register(m)?;
     pso::register(m)?;
     Ok(())

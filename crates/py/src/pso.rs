@@ -5,7 +5,6 @@
 //! a built-in function on an (m × d) array in parallel.
 
 use biped_pso::{Bounds, Config, Outcome, Swarm, TestFunction, UpdateForm, Variant};
-use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use rayon::prelude::*;
@@ -22,6 +21,22 @@ fn bounds_from(obj: &Bound<'_, PyAny>) -> PyResult<Bounds> {
         }
         s => Err(value_error(format!(
             "bounds: expected (lo, hi), two arrays of d values, i.e. shape (2, d), got shape {s:?}"
+        ))),
+    }
+}
+
+/// The most values in one swarm's positions (particles × dimensions): 10⁷, 80 MB per copy
+/// (positions, velocities and personal bests are each one); larger asks are refused rather
+/// than left to fail allocating.
+const MAX_SWARM_VALUES: usize = 10_000_000;
+
+/// Checks that `particles` × `dim` stays within [`MAX_SWARM_VALUES`].
+fn swarm_size(particles: usize, dim: usize) -> PyResult<()> {
+    match particles.checked_mul(dim) {
+        Some(n) if n <= MAX_SWARM_VALUES => Ok(()),
+        _ => Err(value_error(format!(
+            "particles={particles}, dim={dim}: the swarm would hold particles x dim values, at \
+             most {MAX_SWARM_VALUES} are allowed"
         ))),
     }
 }
@@ -146,20 +161,26 @@ fn minimize<'py>(
     py: Python<'py>,
     f: &Bound<'py, PyAny>,
     bounds: Option<&Bound<'py, PyAny>>,
-    dim: Option<usize>,
+    #[pyo3(from_py_with = crate::args::dim)] dim: Option<usize>,
     variant: &str,
-    particles: Option<usize>,
-    iters: Option<usize>,
-    seed: u64,
+    #[pyo3(from_py_with = crate::args::particles)] particles: Option<usize>,
+    #[pyo3(from_py_with = crate::args::iters)] iters: Option<usize>,
+    #[pyo3(from_py_with = crate::args::seed)] seed: u64,
     update: Option<&str>,
     target_cost: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(c) = target_cost {
+        crate::args::finite("target_cost", c)?;
+    }
     let cfg = config(variant, particles, iters, seed, update, target_cost)?;
     if let Ok(name) = f.cast::<PyString>() {
         let tf: TestFunction = name.extract::<String>()?.parse().py()?;
         let b = match (bounds, dim) {
             (Some(b), _) => bounds_from(b)?,
-            (None, Some(d)) => tf.bounds(d).py()?,
+            (None, Some(d)) => {
+                swarm_size(cfg.particles, d)?;
+                tf.bounds(d).py()?
+            }
             (None, None) => {
                 return Err(value_error(
                     "bounds or dim: a built-in function needs bounds=(lo, hi) or dim=d",
@@ -167,6 +188,7 @@ fn minimize<'py>(
             }
         };
         tf.check_dim(b.dim()).py()?;
+        swarm_size(cfg.particles, b.dim())?;
         let out = py
             .detach(|| biped_pso::minimize(|x| tf.eval(x), b, cfg))
             .py()?;
@@ -183,6 +205,7 @@ fn minimize<'py>(
             value_error("bounds: required for a Python cost function, as (lo, hi)")
         })?)?;
     let d = b.dim();
+    swarm_size(cfg.particles, d)?;
     let mut swarm = Swarm::new(b, cfg).py()?;
     let m = swarm.config().particles;
     let reason = loop {
@@ -191,27 +214,21 @@ fn minimize<'py>(
         }
         let x = to_numpy(py, swarm.ask().as_flat().to_vec(), &[m, d])?;
         let ret = f.call1((x,))?;
-        let costs = py
-            .import("numpy")?
-            .call_method1("asarray", (ret,))
-            .and_then(|a| a.call_method1("astype", ("float64",)))
-            .map_err(|e| {
-                value_error(format!(
-                    "f: must return {m} costs as numbers ({})",
-                    e.value(py)
-                ))
-            })?;
-        let costs: numpy::PyReadonlyArrayDyn<'_, f64> = costs.extract()?;
-        if costs.shape() != [m] {
+        // Real numbers only (a complex cost is refused, not cut to its real part); NaN and
+        // infinities are allowed and count as the worst cost.
+        let costs = crate::real_array(&ret, "f(X)").map_err(|e| {
+            value_error(format!(
+                "f: must return {m} costs as real numbers ({})",
+                e.value(py)
+            ))
+        })?;
+        if costs.shape != [m] {
             return Err(value_error(format!(
                 "f: must return an array of shape ({m},) (one cost per particle), got shape {:?}",
-                costs.shape()
+                costs.shape
             )));
         }
-        let c = costs
-            .as_slice()
-            .map_err(|_| value_error("f: costs not contiguous"))?;
-        if let Some(r) = swarm.tell(c).py()? {
+        if let Some(r) = swarm.tell(&costs.data).py()? {
             break r;
         }
     };

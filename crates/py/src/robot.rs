@@ -85,6 +85,7 @@ impl Robot {
     /// Loads and validates a robot JSON file (same rules and messages as `--robot FILE`).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
+        crate::args::readable_file(&path, "path")?;
         Self::new(biped_model::Robot::from_file(&path).py()?)
     }
 
@@ -156,6 +157,15 @@ impl Robot {
         biped_dyn::urdf(&self.robot)
     }
 
+    /// The planar model as MuJoCo MJCF text, contact mapped from the free walk's rubber-sole
+    /// ground (byte for byte `cargo xtask export-mjcf`; docs/mujoco.md).
+    fn mjcf(&self) -> PyResult<String> {
+        let ground = biped_sim::balance::GroundChoice::RubberSole
+            .mjcf_ground(self.robot.contact.radius_m)
+            .py()?;
+        biped_dyn::mjcf(&self.robot, &ground).py()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Robot(name={:?}, height_m={}, total_mass_kg={})",
@@ -187,6 +197,7 @@ impl Chain {
     /// Loads and validates a DH chain JSON file (e.g. fixtures/report_chain.json).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
+        crate::args::readable_file(&path, "path")?;
         Ok(Self::new(biped_model::ChainDesc::from_file(&path).py()?))
     }
 

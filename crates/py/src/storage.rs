@@ -48,15 +48,38 @@ pub fn table_to_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyD
 /// Angles are in radians (converted from degrees when the header says `inDegrees=yes`).
 #[pyfunction]
 fn read_storage<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    crate::args::readable_file(&path, "path")?;
     let t = biped_gait::read_storage(&path, &ReadOptions::default()).py()?;
     table_to_dict(py, &t)
+}
+
+/// The most decimals written per value: 17 significant digits hold every f64, and a larger
+/// count only writes zeros (and lets a typo ask for gigabytes per cell).
+const MAX_DECIMALS: u64 = 20;
+
+/// `decimals`: None (the shortest text that reads back exactly) or 0 ..= [`MAX_DECIMALS`].
+fn decimals_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    let v = crate::args::uint_max(
+        obj,
+        "decimals",
+        MAX_DECIMALS,
+        "or None for the shortest text that reads back exactly",
+    )?;
+    Ok(Some(v as usize))
 }
 
 /// Writes an OpenSim Storage file from `columns` (a dict of 1-D arrays, one of them the
 /// time column `time_label`, strictly increasing). Columns named in `angles` (default: by
 /// OpenSim's naming rules) are angles in rad, written in degrees when `in_degrees`.
 #[pyfunction]
-#[pyo3(signature = (path, columns, *, time_label = "time", angles = None, in_degrees = true, decimals = Some(8), header = None))]
+#[pyo3(
+    signature = (path, columns, *, time_label = "time", angles = None, in_degrees = true, decimals = Some(8), header = None),
+    // As the signature; written out because pyo3 renders the default `Some(8)` as `...`.
+    text_signature = "(path, columns, *, time_label='time', angles=None, in_degrees=True, decimals=8, header=None)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn write_storage(
     path: PathBuf,
@@ -64,7 +87,7 @@ fn write_storage(
     time_label: &str,
     angles: Option<Vec<String>>,
     in_degrees: bool,
-    decimals: Option<usize>,
+    #[pyo3(from_py_with = decimals_arg)] decimals: Option<usize>,
     header: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<()> {
     let time_obj = columns.get_item(time_label)?.ok_or_else(|| {

@@ -15,6 +15,7 @@ use crate::{IntoPy, json_to_py};
 /// The variants of the spec at `spec` (index and parameter values), in index order.
 #[pyfunction]
 fn sweep_variants<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyList>> {
+    crate::args::readable_file(&spec, "spec")?;
     let sw = Sweep::load(&spec).py()?;
     let out = PyList::empty(py);
     for v in variants(&sw) {
@@ -42,6 +43,7 @@ fn sweep<'py>(
     spec: PathBuf,
     shard: Option<String>,
 ) -> PyResult<Bound<'py, PyList>> {
+    crate::args::readable_file(&spec, "spec")?;
     let sw = Sweep::load(&spec).py()?;
     let shard = match shard {
         Some(s) => Shard::parse(&s).py()?,

@@ -1,33 +1,21 @@
-//! The walking simulation (report ch. 4, biped-sim's `walk`): PD tracking (eq. 4.1) of the
-//! scaled human joint trajectories with the twelve gains tuned online by the report's swarm
-//! (Table 4.1, loss eq. 4.4), in one of biped-sim's [`Mode`]s. Returns a `WalkResult` with
-//! the summary as a dict (the main fields of `cargo xtask walk --json`) and the recorded
-//! series (biped-sim's `Recorder` columns) as numpy arrays.
+//! `biped.walk(**request)`: a walk request (`biped_scenario::walk::WalkRequest`, issue 24)
+//! built from keywords, run by the same builder and run as `cargo xtask walk` — the free walk
+//! (issue 10, the default) or the report's PD + PSO experiment (report ch. 4, eq. 4.1–4.4).
+//! Returns a `WalkResult`: the summary dict (the CLI's JSON), the recorded series as numpy
+//! arrays and, for the report's modes, every particle's gains per iteration.
 
-use biped_pso::UpdateForm;
-use biped_sim::{
-    Derivative, JOINT_NAMES, Mode, Plant, PlantConfig, Recorder, Scheme, Target, WalkConfig,
-    WalkOutcome, default_contact, walk as sim_walk,
-};
+use biped_scenario::ScenarioError;
+use biped_scenario::walk::{RobotSource, Silent, WalkRequest, Walked};
+use biped_sim::Mode;
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::robot::Robot;
-use crate::{IntoPy, to_numpy, value_error};
+use crate::{to_numpy, value_error};
 
 /// The modes by name; a new biped-sim mode is one more line here.
 const MODES: &[Mode] = &[Mode::Report, Mode::Supported, Mode::Balanced];
-
-fn pick<T: Copy>(name: &str, value: &str, options: &[(&str, T)]) -> PyResult<T> {
-    options
-        .iter()
-        .find(|(n, _)| *n == value)
-        .map(|(_, v)| *v)
-        .ok_or_else(|| {
-            let names: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
-            value_error(format!("{name}={value:?}: expected one of {names:?}"))
-        })
-}
 
 /// The result of a walk.
 #[pyclass(module = "biped", frozen)]
@@ -81,303 +69,199 @@ impl WalkResult {
     }
 }
 
-fn per_joint<'py>(py: Python<'py>, v: [f64; 6], f: fn(f64) -> f64) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (n, x) in JOINT_NAMES.iter().zip(v) {
-        d.set_item(*n, f(x))?;
-    }
-    Ok(d)
-}
-
-fn summary<'py>(
-    py: Python<'py>,
-    plant: &Plant,
-    cfg: &WalkConfig,
-    o: &WalkOutcome,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("mode", plant.config.mode.name())?;
-    d.set_item("pso", cfg.scheme.name())?;
-    d.set_item(
-        "pso_update",
-        match cfg.update {
-            UpdateForm::Printed => "printed",
-            UpdateForm::Standard => "standard",
-        },
-    )?;
-    d.set_item("fell", o.fall.is_some())?;
-    d.set_item("fall_time_s", o.fall.map(|f| f.0))?;
-    d.set_item("fall_reason", o.fall.map(|f| f.1.describe()))?;
-    d.set_item("distance_m", o.distance_m())?;
-    d.set_item("mean_speed_mps", o.mean_speed_mps())?;
-    d.set_item("reference_speed_mps", plant.target.reference().speed_mps())?;
-    d.set_item(
-        "rms_deg",
-        per_joint(py, o.stats.rms_error_rad(), f64::to_degrees)?,
-    )?;
-    d.set_item(
-        "max_deg",
-        per_joint(py, o.stats.max_error_rad(), f64::to_degrees)?,
-    )?;
-    d.set_item(
-        "rms_rate_degps",
-        per_joint(py, o.stats.rms_rate_error_radps(), f64::to_degrees)?,
-    )?;
-    d.set_item(
-        "torque_clipped_fraction",
-        per_joint(py, o.stats.clipped_fraction(), |x| x)?,
-    )?;
-    d.set_item("diverged_particles", o.diverged_particles)?;
-    d.set_item("fallen_rollouts", o.fallen_rollouts)?;
-    d.set_item("live_divergences", o.live_divergences)?;
-    d.set_item("divergence_notes", o.divergence_notes.clone())?;
-    d.set_item("aborted", o.aborted)?;
-    d.set_item("steps", o.steps)?;
-    d.set_item("simulated_s", o.simulated_s())?;
-    d.set_item("iterations", o.iterations.len())?;
-    let g = PyDict::new(py);
-    g.set_item("kp", o.final_gains.kp.to_vec())?;
-    g.set_item("kd", o.final_gains.kd.to_vec())?;
-    d.set_item("final_gains", g)?;
-    d.set_item("best_cost", o.iterations.last().map(|i| i.best_cost))?;
-    d.set_item("mean_loss", o.stats.mean_loss())?;
-    if plant.config.mode == Mode::Supported {
-        let (rms, peak) = (o.stats.rms_residual(), o.stats.peak_residual());
-        let res = PyDict::new(py);
-        for (k, v) in [("rms", rms), ("peak", peak)] {
-            let e = PyDict::new(py);
-            e.set_item("x_N", v[0])?;
-            e.set_item("y_N", v[1])?;
-            e.set_item("pitch_Nm", v[2])?;
-            res.set_item(k, e)?;
+/// The request of `walk()`'s keywords: every keyword not `None` is a field of
+/// `biped_scenario::walk::WalkRequest` (unknown names refused by the request's own
+/// `deny_unknown_fields`, naming the field); `robot` may be a `Robot` (inline) or a path;
+/// `request` a dict or a path to a request file, then no other keyword may be given.
+fn request_of(
+    py: Python<'_>,
+    robot: Option<&Bound<'_, PyAny>>,
+    request: Option<&Bound<'_, PyAny>>,
+    fields: &Bound<'_, PyDict>,
+) -> PyResult<WalkRequest> {
+    let json = py.import("json")?;
+    let text: String = match request {
+        Some(r) => {
+            if fields.len() > 0 || robot.is_some() {
+                return Err(value_error(
+                    "request: the request holds the whole walk; give no other keyword beside it",
+                ));
+            }
+            if let Ok(d) = r.cast::<PyDict>() {
+                json.call_method1("dumps", (d,))?.extract()?
+            } else {
+                let path: std::path::PathBuf = r.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "request: expected a dict or a path, got {}",
+                        crate::args::type_name(r)
+                    ))
+                })?;
+                crate::args::readable_file(&path, "request")?;
+                std::fs::read_to_string(&path)
+                    .map_err(|e| crate::args::io_error("request", &path, &e))?
+            }
         }
-        d.set_item("residual", res)?;
-    } else {
-        d.set_item("residual", py.None())?;
+        None => json.call_method1("dumps", (fields,))?.extract()?,
+    };
+    let mut req: WalkRequest = serde_json::from_str(&text).map_err(|e| {
+        // Name the argument: the first field that fails on its own (serde's type errors
+        // name no field; an unknown field is named by serde itself).
+        let all: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        let culprit = all.as_object().and_then(|m| {
+            m.iter().find_map(|(k, v)| {
+                let one = serde_json::json!({ k.as_str(): v });
+                serde_json::from_value::<WalkRequest>(one)
+                    .err()
+                    .map(|e1| format!("{k}={v}: {e1}"))
+            })
+        });
+        value_error(culprit.unwrap_or_else(|| format!("walk(): {e}")))
+    })?;
+    if let Some(r) = robot {
+        req.robot = Some(match r.cast::<Robot>() {
+            Ok(rob) => RobotSource::Inline(Box::new(rob.borrow().robot.clone())),
+            Err(_) => {
+                let path: std::path::PathBuf = r.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "robot: expected a biped.Robot or a path, got {}",
+                        crate::args::type_name(r)
+                    ))
+                })?;
+                crate::args::readable_file(&path, "robot")?;
+                RobotSource::File(path)
+            }
+        });
     }
-    let s = PyDict::new(py);
-    s.set_item("dt_s", plant.dt())?;
-    s.set_item("integrator", format!("{:?}", plant.config.method))?;
-    s.set_item("derivative", plant.config.pd.derivative.name())?;
-    s.set_item("torque_limit_nm", plant.config.pd.torque_limit_nm[0])?;
-    s.set_item("loss_alpha", plant.config.loss.alpha)?;
-    s.set_item("loss_beta", plant.config.loss.beta)?;
-    s.set_item("particles", cfg.particles)?;
-    s.set_item("iteration_budget", cfg.iterations)?;
-    s.set_item("window_s", cfg.window_s)?;
-    s.set_item("advance_s", cfg.advance_s)?;
-    s.set_item("seed", cfg.seed)?;
-    d.set_item("settings", s)?;
-    Ok(d)
+    for (name, path) in [("params", &req.params), ("plan", &req.plan)] {
+        if let Some(p) = path {
+            crate::args::readable_file(p, name)?;
+        }
+    }
+    if let Some(RobotSource::File(p)) = &req.robot {
+        crate::args::readable_file(p, "robot")?;
+    }
+    req.validate("walk()").map_err(request_error)?;
+    Ok(req)
 }
 
-/// Runs the walking simulation for `seconds` of simulated time with the swarm seeded by
-/// `seed`. `mode`: one of biped-sim's modes (`report`: free trunk as written; `supported`:
-/// trunk on residual spring-dampers); `pso`: `online` (the report's) or `snapshot`;
-/// `update`: `printed` (eq. 4.3) or `standard`; `derivative`: `fd` or `measured`; `robot`:
-/// another robot (the embedded reference scaled to its height and mass, keeping cadence;
-/// default: the default robot with the report's scaling, as the CLI). Records every
-/// `record_every`-th 0.1 ms step; `params` (balanced mode): a tuned-parameter file such
-/// as `fixtures/walk/balanced_qp.json`, replayed with its plan, QP settings and swing fade
-/// as by the CLI's `--params` (default: the embedded committed set); `slope_deg`
-/// (balanced mode): the ground's slope, degrees, + uphill, as `--slope-deg`. Same defaults as
-/// `cargo xtask walk`.
+/// A request error as Python's `ValueError`: `field: message` (the keyword named).
+fn request_error(e: ScenarioError) -> PyErr {
+    match e {
+        ScenarioError::Spec { field, message, .. } => value_error(format!("{field}: {message}")),
+        other => crate::to_py_err(&other),
+    }
+}
+
+/// Runs the walking simulation of a request (module header) — the same request, builder
+/// and run as `cargo xtask walk` and its `--request FILE`, so the summary is the CLI's JSON
+/// to the last digit (wall time aside). Every keyword is a request field
+/// (docs/walking.md); `None` means the request's default: `mode` `"balanced"` (the free
+/// robot walks on its own; `"report"` / `"supported"`: the report's PD + PSO experiment),
+/// `seconds` 10, `seed` 1 (the swarm's and the sensor noise's seed: a replay of a committed
+/// set without noise or tuning does not draw a random number), `record_every` 10 (series
+/// only), `params` the committed set, `slope_deg` 0; `pso`, `update`, `derivative`,
+/// `window_ms`, `advance_ms` belong to the report's modes, `params`, `slope_deg` and the
+/// `**fields` (`noise_deg`, `torque_limit_nm`, `motor`, `whole_body_qp`, `push_test`, …) to
+/// the free walk; a field of the other mode is a `ValueError` naming it. `robot`: a
+/// `biped.Robot` or a robot file; `request`: a dict (as `walk --print-request` writes) or
+/// the path of a request file, alone.
 #[pyfunction]
-#[pyo3(signature = (*, mode = "report", seconds = 10.0, seed = 1, robot = None, pso = "online", update = "printed", derivative = "fd", window_ms = 2.0, advance_ms = 200.0, record_every = 10, params = None, slope_deg = 0.0))]
+#[pyo3(signature = (*, mode = None, seconds = None, seed = None, robot = None, pso = None, update = None, derivative = None, window_ms = None, advance_ms = None, record_every = None, params = None, slope_deg = None, request = None, **fields))]
 #[allow(clippy::too_many_arguments)]
 fn walk(
     py: Python<'_>,
-    mode: &str,
-    seconds: f64,
-    seed: u64,
-    robot: Option<&Robot>,
-    pso: &str,
-    update: &str,
-    derivative: &str,
-    window_ms: f64,
-    advance_ms: f64,
-    record_every: u64,
-    params: Option<std::path::PathBuf>,
-    slope_deg: f64,
+    mode: Option<Bound<'_, PyAny>>,
+    seconds: Option<Bound<'_, PyAny>>,
+    seed: Option<Bound<'_, PyAny>>,
+    robot: Option<Bound<'_, PyAny>>,
+    pso: Option<Bound<'_, PyAny>>,
+    update: Option<Bound<'_, PyAny>>,
+    derivative: Option<Bound<'_, PyAny>>,
+    window_ms: Option<Bound<'_, PyAny>>,
+    advance_ms: Option<Bound<'_, PyAny>>,
+    record_every: Option<Bound<'_, PyAny>>,
+    params: Option<Bound<'_, PyAny>>,
+    slope_deg: Option<Bound<'_, PyAny>>,
+    request: Option<Bound<'_, PyAny>>,
+    fields: Option<Bound<'_, PyDict>>,
 ) -> PyResult<WalkResult> {
-    let modes: Vec<(&str, Mode)> = MODES.iter().map(|m| (m.name(), *m)).collect();
-    let mode = pick("mode", mode, &modes)?;
-    if mode == Mode::Balanced {
-        return walk_balanced(
-            py,
-            seconds,
-            robot,
-            record_every,
-            params.as_deref(),
-            slope_deg,
-        );
-    }
-    if params.is_some() {
-        return Err(value_error(
-            "params: a tuned-parameter file is for mode=\"balanced\" only",
-        ));
-    }
-    if slope_deg != 0.0 {
-        return Err(value_error(
-            "slope_deg: a sloped ground is for mode=\"balanced\" only",
-        ));
-    }
-    let scheme = pick(
-        "pso",
-        pso,
-        &[("online", Scheme::Online), ("snapshot", Scheme::Snapshot)],
-    )?;
-    let update = pick(
-        "update",
-        update,
-        &[
-            ("printed", UpdateForm::Printed),
-            ("standard", UpdateForm::Standard),
-        ],
-    )?;
-    let mut pc = PlantConfig::report(mode);
-    pc.pd.derivative = pick(
-        "derivative",
-        derivative,
-        &[
-            ("fd", Derivative::FiniteDifference),
-            ("measured", Derivative::Measured),
-        ],
-    )?;
-    if record_every == 0 {
-        return Err(value_error("record_every: must be >= 1"));
-    }
-    let cfg = WalkConfig {
-        scheme,
-        update,
-        window_s: window_ms * 1e-3,
-        advance_s: advance_ms * 1e-3,
-        ..WalkConfig::report(seconds, seed)
-    };
-    cfg.validate(pc.dt_s).py()?;
-    let plant = match robot {
-        None => Plant::with_config(pc).py()?,
-        Some(r) => {
-            let scaling =
-                biped_gait::Scaling::to_robot(&r.robot, biped_gait::TimeScaling::KeepCadence);
-            let reference = biped_gait::ReferenceTrajectory::embedded(scaling).py()?;
-            let target = Target::new(&r.model, reference, pc.sink_m).py()?;
-            let contact = default_contact(&r.model).py()?;
-            Plant::new(r.model.clone(), contact, target, pc).py()?
+    let all = PyDict::new(py);
+    if let Some(f) = &fields {
+        for (k, v) in f.iter() {
+            all.set_item(k, v)?;
         }
-    };
-    let (out, table) = py
-        .detach(|| -> Result<_, biped_sim::SimError> {
-            let mut rec = Recorder::new(&plant.target, record_every);
-            let out = sim_walk(&plant, &cfg, &mut rec)?;
-            let table = rec.to_table("walk")?;
-            Ok((out, table))
-        })
-        .py()?;
-    let summary = summary(py, &plant, &cfg, &out)?;
-    let series = crate::storage::table_to_dict(py, &table)?
-        .get_item("columns")?
-        .ok_or_else(|| value_error("walk: no series"))?
-        .cast_into::<PyDict>()?;
-    let its = out.iterations.len();
-    let flat: Vec<f64> = out
-        .iterations
-        .iter()
-        .flat_map(|i| i.positions.iter().copied())
-        .collect();
-    let per = flat.len().checked_div(its).unwrap_or(0) / 12;
-    let gains = to_numpy(py, flat, &[its, per, 12])?;
-    Ok(WalkResult {
-        summary: summary.unbind(),
-        series: series.unbind(),
-        gains: gains.unbind(),
-    })
-}
-
-/// The free walk (issue 10, `biped_sim::balance`) with the committed parameters, or with
-/// the tuned-parameter file `params` (its plan, QP settings and swing fade as the CLI's
-/// `--params`): same summary as `cargo xtask walk --mode balanced --json`, series as numpy
-/// arrays.
-fn walk_balanced(
-    py: Python<'_>,
-    seconds: f64,
-    robot: Option<&Robot>,
-    record_every: u64,
-    params: Option<&std::path::Path>,
-    slope_deg: f64,
-) -> PyResult<WalkResult> {
-    use biped_sim::balance::{
-        BalanceRecorder, BalanceSettings, GroundChoice, RunOptions, balanced_walker,
-        committed_params, read_tuned, run_balanced, summary_json, tuned_walker,
-    };
-    if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
+    }
+    for (name, v) in [
+        ("mode", mode),
+        ("seconds", seconds),
+        ("seed", seed),
+        ("pso", pso),
+        ("update", update),
+        ("derivative", derivative),
+        ("window_ms", window_ms),
+        ("advance_ms", advance_ms),
+        ("record_every", record_every),
+        ("slope_deg", slope_deg),
+    ] {
+        if let Some(v) = v {
+            all.set_item(name, v)?;
+        }
+    }
+    if let Some(p) = params {
+        let path: std::path::PathBuf = p.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "params: expected a path, got {}",
+                crate::args::type_name(&p)
+            ))
+        })?;
+        all.set_item("params", path.display().to_string())?;
+    }
+    if let Some(m) = all.get_item("mode")?
+        && let Ok(m) = m.extract::<String>()
+        && !["balanced", "report", "supported"].contains(&m.as_str())
+    {
         return Err(value_error(format!(
-            "seconds={seconds}: must be in (0, 3600]"
+            "mode={m:?}: expected one of [\"balanced\", \"report\", \"supported\"]"
         )));
     }
-    if record_every == 0 {
-        return Err(value_error("record_every: must be >= 1"));
+    for name in ["seed", "record_every"] {
+        if let Some(v) = all.get_item(name)? {
+            crate::args::uint(&v, name)?;
+        }
     }
-    // The CLI's bound (`--slope-deg`).
-    if !(slope_deg.is_finite() && slope_deg.abs() <= 20.0) {
-        return Err(value_error(format!(
-            "slope_deg={slope_deg}: must be within ±20 (degrees, + uphill)"
-        )));
+    for name in ["seconds", "slope_deg", "window_ms", "advance_ms"] {
+        if let Some(v) = all.get_item(name)?
+            && let Ok(x) = v.extract::<f64>()
+        {
+            crate::args::finite(name, x)?;
+        }
     }
-    let slope = slope_deg.to_radians();
-    let default_robot;
-    let (r, name) = match robot {
-        Some(r) => (&r.robot, r.robot.name.clone()),
-        None => {
-            default_robot = biped_model::Robot::default_robot().py()?;
-            (&default_robot, default_robot.name.clone())
+    let req = request_of(py, robot.as_ref(), request.as_ref(), &all)?;
+    let walked = py
+        .detach(|| biped_scenario::walk::walk(&req, true, &mut Silent))
+        .map_err(request_error)?;
+    let summary = crate::json_to_py(py, &walked.summary())?.cast_into::<PyDict>()?;
+    let (table, gains) = match &walked {
+        Walked::Free(f) => (f.table.clone(), to_numpy(py, Vec::new(), &[0, 0, 12])?),
+        Walked::Report(r) => {
+            let its = r.out.iterations.len();
+            let flat: Vec<f64> = r
+                .out
+                .iterations
+                .iter()
+                .flat_map(|i| i.positions.iter().copied())
+                .collect();
+            let per = flat.len().checked_div(its).unwrap_or(0) / 12;
+            (Some(r.table.clone()), to_numpy(py, flat, &[its, per, 12])?)
         }
     };
-    let (w, source) = match params {
-        Some(path) => {
-            let f = read_tuned(path).py()?;
-            let dir = path.parent().unwrap_or(std::path::Path::new("."));
-            let w = tuned_walker(
-                r,
-                GroundChoice::RubberSole,
-                slope,
-                &f,
-                dir,
-                BalanceSettings::for_robot(r),
-            )
-            .py()?;
-            (w, path.display().to_string())
-        }
-        None => {
-            let (p, _) = committed_params().py()?;
-            let w = balanced_walker(
-                r,
-                GroundChoice::RubberSole,
-                slope,
-                p,
-                BalanceSettings::for_robot(r),
-            )
-            .py()?;
-            (w, "fixtures/walk/balanced.json (embedded)".to_string())
-        }
+    let series = match table {
+        Some(t) => crate::storage::table_to_dict(py, &t)?
+            .get_item("columns")?
+            .ok_or_else(|| value_error("walk: no series"))?
+            .cast_into::<PyDict>()?,
+        None => PyDict::new(py),
     };
-    let (run, table, wall) = py
-        .detach(|| -> Result<_, biped_sim::SimError> {
-            let start = w.initial_state(0.2);
-            let mut rec = BalanceRecorder::new(record_every, &start);
-            let t0 = std::time::Instant::now();
-            let run = run_balanced(&w, &start, &RunOptions::plain(seconds), &mut rec);
-            let wall = t0.elapsed().as_secs_f64();
-            Ok((run, rec.to_table("walk balanced")?, wall))
-        })
-        .py()?;
-    let v = summary_json(&w, &run, None, &name, &source, wall);
-    let summary = crate::json_to_py(py, &v)?.cast_into::<PyDict>()?;
-    let series = crate::storage::table_to_dict(py, &table)?
-        .get_item("columns")?
-        .ok_or_else(|| value_error("walk: no series"))?
-        .cast_into::<PyDict>()?;
-    let gains = to_numpy(py, Vec::new(), &[0, 0, 12])?;
     Ok(WalkResult {
         summary: summary.unbind(),
         series: series.unbind(),

@@ -9,13 +9,16 @@ it calls; arrays are numpy float64; SI units (m, kg, s, rad, N, N·m).
     >>> T = biped.fk(robot.leg_chain, np.zeros(7))          # 4 x 4 end pose (eq. 2.4)
     >>> D = biped.mass_matrix(robot.standing_configuration(), robot=robot)   # 9 x 9
 
-Bad input (wrong shape, non-finite value, unknown option, invalid robot field) raises
-ValueError with the message the CLI prints; a missing file raises FileNotFoundError.
-See docs/python.md.
+Bad input (wrong shape, non-finite value, complex array, negative count or seed, unknown
+option, invalid robot field) raises ValueError naming the argument, with the message the CLI
+prints for the library's checks; a missing file raises FileNotFoundError naming the argument
+and the path; None where an array is required, TypeError. See docs/python.md.
 """
 
 from ._biped import (  # noqa: F401
     Chain,
+    Controller,
+    Plant,
     Robot,
     WalkResult,
     __version__,
@@ -48,6 +51,8 @@ __all__ = [
     "COORD_NAMES",
     "JOINT_NAMES",
     "Chain",
+    "Controller",
+    "Plant",
     "Robot",
     "WalkResult",
     "bias",
@@ -61,6 +66,8 @@ __all__ = [
     "pso_names",
     "read_storage",
     "sizing",
+    "sweep",
+    "sweep_variants",
     "test_function",
     "walk",
     "walk_modes",

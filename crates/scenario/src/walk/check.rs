@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 37] = [
+    pub const FIELDS: [&'static str; 40] = [
         "schema_version",
         "mode",
         "seconds",
@@ -59,6 +59,9 @@ impl WalkRequest {
         "tune_pushes_n",
         "tune_pushes_mid_stance",
         "push_test",
+        "push",
+        "push_random",
+        "push_ns",
         "push_scan",
     ];
 
@@ -79,7 +82,6 @@ impl WalkRequest {
     /// The fields given that belong to the free walk (mode balanced).
     pub fn free_fields_given(&self) -> Vec<&'static str> {
         let given = [
-            ("robot", self.robot.is_some()),
             ("params", self.params.is_some()),
             ("ground", self.ground.is_some()),
             ("slope_deg", self.slope_deg.is_some()),
@@ -105,6 +107,9 @@ impl WalkRequest {
             ("tune_pushes_n", self.tune_pushes_n.is_some()),
             ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
             ("push_test", self.push_test),
+            ("push", self.push.is_some()),
+            ("push_random", self.push_random.is_some()),
+            ("push_ns", self.push_ns.is_some()),
             ("push_scan", self.push_scan.is_some()),
         ];
         given.iter().filter(|g| g.1).map(|g| g.0).collect()
@@ -201,6 +206,7 @@ impl WalkRequest {
                 format!("{n}: the number of mid-stances to push at must be 1–50"),
             ));
         }
+        self.validate_pushes(origin)?;
         if let Some(r) = self.qp_torque_rate
             && !(r.is_finite() && (0.1..=1e4).contains(&r))
         {
@@ -229,6 +235,70 @@ impl WalkRequest {
             ));
         }
         self.validate_tune(origin)
+    }
+
+    fn validate_pushes(&self, origin: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, m: String| ScenarioError::spec(origin, field, m);
+        if let Some(list) = &self.push {
+            if list.len() > biped_sim::balance::MAX_SCHEDULED_PUSHES {
+                return Err(err(
+                    "push",
+                    format!(
+                        "{} pushes: at most {}",
+                        list.len(),
+                        biped_sim::balance::MAX_SCHEDULED_PUSHES
+                    ),
+                ));
+            }
+            for p in list {
+                let at = format!("{}@{}:{}", p.force_n, p.start_s, p.duration_s);
+                if !(p.force_n.is_finite() && p.force_n.abs() <= 1e4) {
+                    return Err(err(
+                        "push",
+                        format!("{at}: the force must be finite, at most 10 kN"),
+                    ));
+                }
+                if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= 10.0) {
+                    return Err(err(
+                        "push",
+                        format!("{at}: the duration must be in (0, 10] s"),
+                    ));
+                }
+                if !(p.start_s.is_finite() && p.start_s >= 0.0 && p.start_s < self.seconds) {
+                    return Err(err(
+                        "push",
+                        format!(
+                            "{at}: the start must be within the walk, [0, {}) s",
+                            self.seconds
+                        ),
+                    ));
+                }
+            }
+        }
+        match (self.push_random, self.push_ns) {
+            (Some(n), Some(j)) => {
+                if !(1..=96).contains(&n) {
+                    return Err(err(
+                        "push_random",
+                        format!("{n}: the moments over a stride must be 1–96"),
+                    ));
+                }
+                if !(j.is_finite() && j > 0.0 && j <= 1000.0) {
+                    return Err(err(
+                        "push_ns",
+                        format!("{j}: the impulse must be in (0, 1000] N·s"),
+                    ));
+                }
+            }
+            (Some(_), None) => {
+                return Err(err("push_random", "needs `push_ns`, the impulse".into()));
+            }
+            (None, Some(_)) => {
+                return Err(err("push_ns", "needs `push_random`, the moments".into()));
+            }
+            (None, None) => {}
+        }
+        Ok(())
     }
 
     fn validate_tune(&self, origin: &str) -> Result<(), ScenarioError> {

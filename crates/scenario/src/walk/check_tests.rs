@@ -39,6 +39,13 @@ fn full() -> WalkRequest {
         tune_pushes_n: Some(vec![100.0]),
         tune_pushes_mid_stance: true,
         push_test: true,
+        push: Some(vec![crate::walk::request::PushSpec {
+            force_n: 100.0,
+            start_s: 5.0,
+            duration_s: 0.1,
+        }]),
+        push_random: Some(24),
+        push_ns: Some(30.0),
         push_scan: Some(3),
         ..WalkRequest::default()
     }
@@ -60,9 +67,10 @@ fn fields_lists_every_serialized_field_and_the_request_round_trips() {
     assert_eq!(keys, fields);
     let back: WalkRequest = serde_json::from_value(v).expect("round trip");
     assert_eq!(back, r);
-    // Every field but the five common ones belongs to exactly one mode.
+    // Every field but the six common ones belongs to exactly one mode.
     let modes = r.free_fields_given().len() + r.report_fields_given().len();
-    assert_eq!(modes, WalkRequest::FIELDS.len() - 5);
+    // (the robot is common: the report's experiment runs on another robot too)
+    assert_eq!(modes, WalkRequest::FIELDS.len() - 6);
 }
 
 #[test]
@@ -87,7 +95,7 @@ fn each_rule_names_its_field() {
     // The report's fields in the free walk, and the other way round.
     assert_eq!(field(&r), "pso");
     r.mode = WalkMode::Report;
-    assert_eq!(field(&r), "robot");
+    assert_eq!(field(&r), "params");
     fn with(f: fn(&mut WalkRequest)) -> WalkRequest {
         let mut r = WalkRequest::default();
         f(&mut r);

@@ -7,9 +7,9 @@
 use std::time::Instant;
 
 use biped_sim::balance::{
-    BalanceRecorder, BalanceRun, BalanceStep, EstimatorChoice, PushProtocol, PushResult, PushScan,
-    RunOptions, StepObserver, Walker, WalkerState, push_scan, push_test, run_balanced,
-    summary_json,
+    BalanceRecorder, BalanceRun, BalanceStep, EstimatorChoice, Push, PushProtocol, PushResult,
+    PushScan, PushSpread, RunOptions, SpreadProtocol, StepObserver, Walker, WalkerState, push_scan,
+    push_spread, push_test, run_balanced, summary_json,
 };
 use biped_sim::{JOINT_NAMES, Workspace};
 use biped_sizing::{DutyReport, MotorDuty};
@@ -17,7 +17,7 @@ use serde_json::{Value, json};
 
 use crate::error::ScenarioError;
 use crate::walk::build::BuiltWalker;
-use crate::walk::request::WalkRequest;
+use crate::walk::request::{PushSpec, WalkRequest};
 
 /// Streams every step's commanded torques and joint rates into the motor check, and
 /// records the series when asked.
@@ -52,6 +52,10 @@ pub struct FreeWalk {
     pub push: Option<PushResult>,
     /// The push scan (when asked and reached).
     pub scan: Option<PushScan>,
+    /// The user's pushes the walk applied.
+    pub user_pushes: Vec<PushSpec>,
+    /// Pushes spread over a stride (when asked): `Some(None)` if the unpushed walk fell.
+    pub spread: Option<Option<PushSpread>>,
     /// The commanded torques against the motor.
     pub motor_check: DutyReport,
     /// Wall time of the walk itself, s.
@@ -75,6 +79,13 @@ pub fn run_free(
             delay_steps: (req.sensor_delay_ms.unwrap_or(0.0) * 1e-3 / dt).round() as usize,
         };
     }
+    for (slot, p) in opts.schedule.iter_mut().zip(req.push.iter().flatten()) {
+        *slot = Some(Push {
+            start_s: p.start_s,
+            duration_s: p.duration_s,
+            force_n: p.force_n,
+        });
+    }
     let mut obs = Observer {
         duty: MotorDuty::new(built.motor.clone()),
         recorder: record.then(|| BalanceRecorder::new(req.record_every.max(1), &start)),
@@ -96,12 +107,28 @@ pub fn run_free(
     let scan = req
         .push_scan
         .and_then(|n| push_scan(w, &w.params, &start, &PushProtocol::default(), n));
+    let spread = match (req.push_random, req.push_ns) {
+        (Some(n), Some(j)) => {
+            let mut base = opts;
+            base.schedule = [None; biped_sim::balance::MAX_SCHEDULED_PUSHES];
+            Some(push_spread(
+                w,
+                &w.params,
+                &start,
+                &base,
+                &SpreadProtocol::issue22(n, j),
+            ))
+        }
+        _ => None,
+    };
     Ok(FreeWalk {
         built,
         run,
         table,
         push,
         scan,
+        user_pushes: req.push.clone().unwrap_or_default(),
+        spread,
         motor_check,
         wall_s,
     })
@@ -124,8 +151,32 @@ impl FreeWalk {
         if let Some(sc) = &self.scan {
             v["push_scan"] = scan_json(sc);
         }
+        if !self.user_pushes.is_empty() {
+            v["user_pushes"] = json!(self.user_pushes);
+        }
+        if let Some(sp) = &self.spread {
+            v["push_spread"] = spread_json(sp.as_ref());
+        }
         v
     }
+}
+
+/// Pushes spread over a stride: every moment, the share survived each way.
+pub fn spread_json(sp: Option<&PushSpread>) -> Value {
+    let Some(sp) = sp else {
+        return json!({"result": "the unpushed walk fell (or showed no stride) before the last push"});
+    };
+    let moments: Vec<Value> = sp
+        .moments
+        .iter()
+        .map(|m| json!({"push_time_s": m.push_time_s, "phase": m.phase, "forward_survived": m.forward, "backward_survived": m.backward}))
+        .collect();
+    json!({
+        "protocol": "0.1 s pushes on the trunk COM at t_k = 4 s + (k + 1/2) T / n, T the walk's own stride time, both ways; survived = no fall within 4 s after the push ends (issue 22)",
+        "stride_time_s": sp.stride_time_s,
+        "moments": moments,
+        "share_survived": {"forward": sp.share[0], "backward": sp.share[1]},
+    })
 }
 
 /// The push scan's result: every moment, the smallest and the median each way.

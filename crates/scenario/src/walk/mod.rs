@@ -25,7 +25,9 @@ pub use build::{
 };
 pub use check::TUNE_WEIGHT_NAMES;
 pub use free::{FreeWalk, run_free, scan_json};
-pub use request::{RobotSource, TorqueLimitChoice, WALK_REQUEST_SCHEMA, WalkMode, WalkRequest};
+pub use request::{
+    PushSpec, RobotSource, TorqueLimitChoice, WALK_REQUEST_SCHEMA, WalkMode, WalkRequest,
+};
 pub use tune::{ROBUST_CASES, with_trunk_mass};
 
 use crate::error::ScenarioError;

@@ -133,6 +133,24 @@ impl TorqueLimitChoice {
     }
 }
 
+/// One push of a user's schedule (`walk --push FORCE_N@START_S[:DURATION_S]`): a horizontal
+/// force on the trunk COM, + forward.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PushSpec {
+    /// Force, N (+ forward).
+    pub force_n: f64,
+    /// Start, s.
+    pub start_s: f64,
+    /// Duration, s (default 0.1).
+    #[serde(default = "tenth")]
+    pub duration_s: f64,
+}
+
+fn tenth() -> f64 {
+    0.1
+}
+
 fn schema1() -> u32 {
     WALK_REQUEST_SCHEMA
 }
@@ -186,10 +204,12 @@ pub struct WalkRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub advance_ms: Option<f64>,
 
-    // --- the free walk (mode balanced) ------------------------------------------------
-    /// The robot (default: the embedded default robot).
+    /// The robot (default: the embedded default robot; the report's modes scale the human
+    /// reference to it, keeping cadence).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot: Option<RobotSource>,
+
+    // --- the free walk (mode balanced) ------------------------------------------------
     /// A tuned-parameter file (default: the embedded committed set `fixtures/walk/balanced.json`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub params: Option<PathBuf>,
@@ -272,6 +292,16 @@ pub struct WalkRequest {
     /// Also find the largest 0.1 s pushes survived at mid-stance, both ways.
     #[serde(default, skip_serializing_if = "is_false")]
     pub push_test: bool,
+    /// A user's pushes (at most 8), applied in the walk.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub push: Option<Vec<PushSpec>>,
+    /// Pushes of `push_ns` at this many moments spread over one stride (issue 22's
+    /// protocol, both ways), 1–96: the share survived.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub push_random: Option<usize>,
+    /// With `push_random`: each push's impulse, N·s (0.1 s long), in (0, 1000].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub push_ns: Option<f64>,
     /// Repeat the push test at this many successive right mid-stances, 1–50.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub push_scan: Option<usize>,

@@ -24,6 +24,7 @@ pub mod estimator;
 pub(crate) mod limits;
 pub mod params;
 pub mod push;
+pub mod push_spread;
 pub mod record;
 pub mod run;
 pub mod sensed;
@@ -45,9 +46,11 @@ pub use control::{BalanceStep, External, Walker, WalkerState};
 pub use controller::Controller;
 pub use params::{BalanceParams, BalanceSettings, NPARAM, PARAM_BOUNDS, PARAM_NAMES};
 pub use push::{PushProtocol, PushResult, PushScan, push_moment, push_scan, push_test};
+pub use push_spread::{PushSpread, SpreadMoment, SpreadProtocol, push_spread};
 pub use record::BalanceRecorder;
 pub use run::{
-    BalanceMetrics, BalanceRun, EstimatorChoice, Push, Quiet, RunOptions, StepObserver, Strike,
+    BalanceMetrics, BalanceRun, EstimatorChoice, MAX_SCHEDULED_PUSHES, Push, Quiet, RunOptions,
+    StepObserver, Strike,
 };
 pub use sensed::{EstimatorError, SensedLoop, SensedPlant};
 pub use sensors::{SensorModel, Sensors, read_sensors};

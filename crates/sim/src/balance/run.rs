@@ -336,7 +336,13 @@ pub struct RunOptions {
     pub seed: u64,
     /// Where the controller's state comes from.
     pub estimator: EstimatorChoice,
+    /// A user's schedule of pushes (besides `push`), each on the trunk COM; overlapping
+    /// pushes add.
+    pub schedule: [Option<Push>; MAX_SCHEDULED_PUSHES],
 }
+
+/// Most pushes of a user's schedule.
+pub const MAX_SCHEDULED_PUSHES: usize = 8;
 
 /// The controller's state source in a run (issue 23).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -362,6 +368,7 @@ impl RunOptions {
             noise_rad: 0.0,
             seed: 0,
             estimator: EstimatorChoice::Oracle,
+            schedule: [None; MAX_SCHEDULED_PUSHES],
         }
     }
 }

@@ -127,6 +127,11 @@ pub fn run_balanced_with<O: StepObserver>(
         {
             ext.push_n = [p.force_n, 0.0];
         }
+        for p in opts.schedule.iter().flatten() {
+            if t >= p.start_s && t < p.start_s + p.duration_s {
+                ext.push_n[0] += p.force_n;
+            }
+        }
         if let Some(nz) = &noise {
             (ext.angle_noise, ext.rate_noise) = nz.at(t);
         }

@@ -1,0 +1,310 @@
+//! `biped.Controller` and `biped.Plant` (issue 23): the sensor-only balance controller of
+//! `biped_sim::balance::controller` per control cycle from Python, and our own simulator
+//! with the same sensor model, so that one Python loop runs on our plant or on MuJoCo's.
+//!
+//! A sensors dict has the keys `t` (s), `joint_q`, `joint_qd` (6 each: hip, knee, ankle
+//! right then left, rad, rad/s), `imu_pitch`, `imu_pitch_rate` (q₃, q̇₃), `imu_acc` (2: the
+//! specific force at the hip centre in the trunk frame, forward and up, m/s²), `foot_force`
+//! (2 × 2: per foot, right then left, the ground's force along the sole and normal to it, N)
+//! and `foot_cop` (2: the centre of pressure along the sole from the point below the ankle,
+//! m). A missing key, a wrong shape or a non-finite value is a `ValueError` naming the key.
+
+use biped_scenario::walk::{RobotSource, Silent, WalkRequest, build_walker};
+use biped_sim::balance::{Controller as SimController, SensedPlant, Sensors, Walker, WalkerState};
+use biped_sim::{Workspace, detect_fall};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::robot::Robot;
+use crate::value_error;
+
+/// Reads `n` finite numbers of key `key` into `out` (a float, a sequence, a numpy array).
+fn fill(d: &Bound<'_, PyDict>, key: &str, out: &mut [f64], shape: &str) -> PyResult<()> {
+    let obj = d
+        .get_item(key)?
+        .ok_or_else(|| value_error(format!("sensors: missing key {key:?} ({shape})")))?;
+    if out.len() == 1 {
+        out[0] = obj
+            .extract::<f64>()
+            .map_err(|_| value_error(format!("sensors[{key:?}]: expected a number ({shape})")))?;
+    } else if let Ok(ro) = obj.extract::<numpy::PyReadonlyArrayDyn<'_, f64>>()
+        && let Ok(s) = ro.as_slice()
+        && s.len() == out.len()
+    {
+        out.copy_from_slice(s);
+    } else {
+        let a = crate::real_array(&obj, &format!("sensors[{key:?}]"))?;
+        if a.data.len() != out.len() {
+            return Err(value_error(format!(
+                "sensors[{key:?}]: expected {shape}, got shape {:?}",
+                a.shape
+            )));
+        }
+        out.copy_from_slice(&a.data);
+    }
+    if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+        return Err(value_error(format!(
+            "sensors[{key:?}]: value {i} is not finite ({})",
+            out[i]
+        )));
+    }
+    Ok(())
+}
+
+/// The `Sensors` of a dict (module header).
+pub fn sensors_of(d: &Bound<'_, PyDict>) -> PyResult<Sensors> {
+    let mut s = Sensors::default();
+    let mut one = [0.0];
+    fill(d, "t", &mut one, "a time, s")?;
+    s.t = one[0];
+    fill(d, "joint_q", &mut s.joint_q, "6 joint angles, rad")?;
+    fill(d, "joint_qd", &mut s.joint_qd, "6 joint rates, rad/s")?;
+    fill(d, "imu_pitch", &mut one, "the trunk pitch, rad")?;
+    s.imu_pitch = one[0];
+    fill(d, "imu_pitch_rate", &mut one, "the trunk pitch rate, rad/s")?;
+    s.imu_pitch_rate = one[0];
+    fill(d, "imu_acc", &mut s.imu_acc, "2 values: forward, up, m/s²")?;
+    let mut ff = [0.0; 4];
+    fill(d, "foot_force", &mut ff, "2 × 2: per foot along, normal, N")?;
+    s.foot_force = [[ff[0], ff[1]], [ff[2], ff[3]]];
+    fill(d, "foot_cop", &mut s.foot_cop, "2 values: per foot, m")?;
+    Ok(s)
+}
+
+/// A sensors dict of a reading.
+fn sensors_dict<'py>(py: Python<'py>, s: &Sensors) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", s.t)?;
+    d.set_item("joint_q", crate::to_numpy(py, s.joint_q.to_vec(), &[6])?)?;
+    d.set_item("joint_qd", crate::to_numpy(py, s.joint_qd.to_vec(), &[6])?)?;
+    d.set_item("imu_pitch", s.imu_pitch)?;
+    d.set_item("imu_pitch_rate", s.imu_pitch_rate)?;
+    d.set_item("imu_acc", crate::to_numpy(py, s.imu_acc.to_vec(), &[2])?)?;
+    let ff = [
+        s.foot_force[0][0],
+        s.foot_force[0][1],
+        s.foot_force[1][0],
+        s.foot_force[1][1],
+    ];
+    d.set_item("foot_force", crate::to_numpy(py, ff.to_vec(), &[2, 2])?)?;
+    d.set_item("foot_cop", crate::to_numpy(py, s.foot_cop.to_vec(), &[2])?)?;
+    Ok(d)
+}
+
+/// The walker of a robot and a tuned-parameter file, by the CLI's own builder.
+fn walker_of(robot: Option<&Robot>, params: Option<std::path::PathBuf>) -> PyResult<Walker> {
+    if let Some(p) = &params {
+        crate::args::readable_file(p, "params")?;
+    }
+    let req = WalkRequest {
+        robot: robot.map(|r| RobotSource::Inline(Box::new(r.robot.clone()))),
+        params,
+        ..WalkRequest::default()
+    };
+    build_walker(&req, &mut Silent)
+        .map(|b| b.walker)
+        .map_err(|e| value_error(e.to_string()))
+}
+
+/// The sensor-only balance controller: `Controller(robot=None, params=None)` (the default
+/// robot and committed set), `reset(sensors)`, then `step(sensors)` → numpy (6,) torques,
+/// N·m (hip, knee, ankle right then left), held until the next call, every `1 / rate_hz` s.
+#[pyclass(module = "biped")]
+pub struct Controller {
+    inner: SimController,
+}
+
+#[pymethods]
+impl Controller {
+    #[new]
+    #[pyo3(signature = (robot = None, params = None))]
+    fn new(robot: Option<&Robot>, params: Option<std::path::PathBuf>) -> PyResult<Self> {
+        Ok(Controller {
+            inner: SimController::new(&walker_of(robot, params)?, 0.2),
+        })
+    }
+
+    /// Control cycles per second (the committed sets': 10 kHz).
+    #[getter]
+    fn rate_hz(&self) -> f64 {
+        self.inner.rate_hz()
+    }
+
+    /// Starts a walk at this reading (the robot in the walker's start pose).
+    fn reset(&mut self, sensors: &Bound<'_, PyDict>) -> PyResult<()> {
+        let s = sensors_of(sensors)?;
+        self.inner.reset(&s).map_err(|e| value_error(e.to_string()))
+    }
+
+    /// One control cycle: the six torques, N·m.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        sensors: &Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let s = sensors_of(sensors)?;
+        let tau = self.inner.step(&s).map_err(|e| {
+            if e.to_string().contains("before reset") {
+                PyRuntimeError::new_err(e.to_string())
+            } else {
+                value_error(e.to_string())
+            }
+        })?;
+        crate::to_numpy(py, tau.to_vec(), &[6])
+    }
+
+    /// The estimated q and q̇ of the last cycle (9 each, eq. 3.1; the base position drifts).
+    fn estimate<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (q, qd) = self.inner.estimate();
+        Ok((
+            crate::to_numpy(py, q.to_vec(), &[9])?,
+            crate::to_numpy(py, qd.to_vec(), &[9])?,
+        ))
+    }
+}
+
+/// Our simulator with the controller's sensor model: `Plant(robot=None, params=None,
+/// noise_deg=0.0, delay_ms=0.0, seed=1)`; `reset()` puts the robot in the walker's start
+/// pose, `sensors()` reads the sensors once per step, `step(tau)` advances 0.1 ms with the
+/// torques held. Fed by `biped.Controller`, the loop is the one of `walk(estimator="sensors")`.
+#[pyclass(module = "biped")]
+pub struct Plant {
+    walker: Walker,
+    ws: Workspace,
+    start: WalkerState,
+    state: WalkerState,
+    sensed: SensedPlant,
+    sensor_model: (f64, u64, usize),
+    fell: Option<(f64, String)>,
+    reading: Option<Sensors>,
+}
+
+#[pymethods]
+impl Plant {
+    #[new]
+    #[pyo3(signature = (robot = None, params = None, noise_deg = 0.0, delay_ms = 0.0, seed = 1))]
+    fn new(
+        robot: Option<&Robot>,
+        params: Option<std::path::PathBuf>,
+        noise_deg: f64,
+        delay_ms: f64,
+        seed: u64,
+    ) -> PyResult<Self> {
+        crate::args::finite("noise_deg", noise_deg)?;
+        crate::args::finite("delay_ms", delay_ms)?;
+        if !(0.0..=10.0).contains(&noise_deg) || !(0.0..=10.0).contains(&delay_ms) {
+            return Err(value_error(format!(
+                "noise_deg={noise_deg}, delay_ms={delay_ms}: each must be in [0, 10]"
+            )));
+        }
+        let walker = walker_of(robot, params)?;
+        let start = walker.initial_state(0.2);
+        let delay = (delay_ms * 1e-3 / walker.plant.dt()).round() as usize;
+        Ok(Plant {
+            ws: Workspace::new(&walker.plant),
+            sensed: SensedPlant::new(noise_deg.to_radians(), seed, delay),
+            sensor_model: (noise_deg.to_radians(), seed, delay),
+            start,
+            state: start,
+            walker,
+            fell: None,
+            reading: None,
+        })
+    }
+
+    /// Back to the start pose (time 0).
+    fn reset(&mut self) {
+        self.state = self.start;
+        self.fell = None;
+        self.reading = None;
+        let (n, seed, delay) = self.sensor_model;
+        self.sensed = SensedPlant::new(n, seed, delay);
+    }
+
+    /// The sensors at the current state (once per step: the delay ring advances once).
+    fn sensors<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = match self.reading {
+            Some(s) => s,
+            None => {
+                let s = self.sensed.read(&self.walker, &mut self.ws, &self.state);
+                self.reading = Some(s);
+                s
+            }
+        };
+        sensors_dict(py, &s)
+    }
+
+    /// One 0.1 ms step with the torques `tau` (6, N·m); returns False once the robot fell.
+    fn step(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>) -> PyResult<bool> {
+        if self.fell.is_some() {
+            return Ok(false);
+        }
+        let a = crate::array(tau, "tau")?;
+        if a.data.len() != 6 {
+            return Err(value_error(format!(
+                "tau: expected 6 torques, got shape {:?}",
+                a.shape
+            )));
+        }
+        if self.reading.is_none() {
+            self.sensors(py)?;
+        }
+        let tau: [f64; 6] = std::array::from_fn(|j| a.data[j]);
+        self.reading = None;
+        match self.sensed.integrate(
+            &self.walker,
+            &mut self.ws,
+            &mut self.state,
+            &tau,
+            [0.0, 0.0],
+        ) {
+            Err(d) => {
+                self.fell = Some((d.t, d.describe()));
+                Ok(false)
+            }
+            Ok(()) => {
+                let p = &self.walker.plant;
+                if let Some(r) = detect_fall(&p.fall, &self.state.dyn_state.q, &p.contact.ground) {
+                    self.fell = Some((self.state.dyn_state.t, r.describe()));
+                    return Ok(false);
+                }
+                Ok(true)
+            }
+        }
+    }
+
+    /// Simulated time, s.
+    #[getter]
+    fn t(&self) -> f64 {
+        self.state.dyn_state.t
+    }
+
+    /// Hip distance walked since the start, m.
+    #[getter]
+    fn distance_m(&self) -> f64 {
+        self.state.dyn_state.q[0] - self.start.dyn_state.q[0]
+    }
+
+    /// The true q and q̇ (9 each, eq. 3.1).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let s = &self.state.dyn_state;
+        Ok((
+            crate::to_numpy(py, s.q.to_vec(), &[9])?,
+            crate::to_numpy(py, s.qd.to_vec(), &[9])?,
+        ))
+    }
+
+    /// `None`, or (time, reason) of the fall (or divergence).
+    #[getter]
+    fn fell(&self) -> Option<(f64, String)> {
+        self.fell.clone()
+    }
+}
+
+/// Adds the classes to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Controller>()?;
+    m.add_class::<Plant>()?;
+    Ok(())
+}
