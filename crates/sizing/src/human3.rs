@@ -7,16 +7,22 @@
 //! differentiated (`biped_gait::derivatives`); each foot's measured force, centre of pressure
 //! and free moment (ground frame) linearly interpolated at the motion's times and applied to
 //! the body its ExternalForce names; the motion cut to the force record's span.
-//! Output columns: `<coordinate>_moment` (N·m) for coordinates that rotate a frame,
-//! `<coordinate>_force` (N) for those that translate one, each acting in its coordinate's
-//! positive sense — OpenSim's `inverse_dynamics.sto`.
+//! A coordinate set by an enforced `CoordinateCouplerConstraint` (the Rajagopal models'
+//! patella) is not read from the IK file: its value, rate and acceleration are the coupler's
+//! function of the filtered independent coordinate ([`crate::coupler`]).
+//! Output columns: `<coordinate>_moment` (N·m) for coordinates OpenSim calls rotational,
+//! `<coordinate>_force` for the others (translational and coupled, [`crate::coupler`]), each
+//! acting in its coordinate's positive sense and, as OpenSim's InverseDynamicsTool computes
+//! them, ignoring the constraints — OpenSim's `inverse_dynamics.sto`.
 
 use std::path::Path;
 
 use biped_gait::{
-    ColumnKind, DEFAULT_CUTOFF_HZ, Grf, LoadMapping, ReadOptions, Table, derivatives, read_storage,
+    ColumnKind, DEFAULT_CUTOFF_HZ, Derivatives, Grf, LoadMapping, ReadOptions, Table, derivatives,
+    read_storage,
 };
 
+use crate::coupler::{Coupling, opensim_rotational, resolve};
 use crate::error::SizingError;
 use crate::osim::OsimModel;
 use crate::pipeline::foot_mapping;
@@ -68,6 +74,10 @@ pub struct Human3Id {
     pub generalised: Vec<Vec<f64>>,
     /// The force record (for events).
     pub grf: Grf,
+    /// The enforced couplers onto the tree's coordinates, in the order they were applied.
+    pub couplings: Vec<Coupling>,
+    /// Per coordinate: whether OpenSim calls it rotational (`_moment`, else `_force`).
+    pub rotational: Vec<bool>,
 }
 
 /// Runs the pipeline from files (`threshold_n` 0 applies every recorded load, as OpenSim).
@@ -105,9 +115,14 @@ pub fn run_human3(
 ) -> Result<Human3Id, SizingError> {
     let tree = tree_from_osim(osim)?;
     let nc = tree.coordinates.len();
+    let couplings = resolve(osim, &tree.coordinates)?;
     let dt = ik.mean_dt()?;
     let mut series = Vec::with_capacity(nc);
-    for name in &tree.coordinates {
+    for (k, name) in tree.coordinates.iter().enumerate() {
+        if couplings.iter().any(|c| c.dependent == k) {
+            series.push(Derivatives::default());
+            continue;
+        }
         if !ik.has(name) {
             return Err(SizingError::MissingColumn {
                 what: format!("{} (coordinates of {})", ik.origin, osim.origin),
@@ -122,6 +137,22 @@ pub fn run_human3(
             });
         }
         series.push(derivatives(ik.column(name)?, dt, cutoff_hz)?);
+    }
+    for c in &couplings {
+        let src = &series[c.independent];
+        let mut d = Derivatives::default();
+        for i in 0..src.q.len() {
+            let (q, qd, qdd) = c
+                .coupler
+                .coupled(src.q[i], src.qd[i], src.qdd[i])
+                .ok_or_else(|| {
+                    SizingError::invalid(&c.coupler.name, "its function cannot be evaluated")
+                })?;
+            d.q.push(q);
+            d.qd.push(qd);
+            d.qdd.push(qdd);
+        }
+        series[c.dependent] = d;
     }
     let (Some(&fa), Some(&fb)) = (grf.time.first(), grf.time.last()) else {
         return Err(SizingError::invalid("force record", "has no samples"));
@@ -157,6 +188,12 @@ pub fn run_human3(
         qdd: Vec::with_capacity(idx.len()),
         generalised: Vec::with_capacity(idx.len()),
         grf: grf.clone(),
+        rotational: tree
+            .coordinates
+            .iter()
+            .map(|c| opensim_rotational(osim, c))
+            .collect(),
+        couplings,
     };
     let mut loads = Vec::with_capacity(2);
     for &i in &idx {
@@ -225,10 +262,10 @@ impl Human3Id {
     pub fn opensim_table(&self) -> Result<Table, SizingError> {
         let mut t = Table::new("inverse_dynamics.sto", self.time.clone())?;
         for (k, name) in self.tree.coordinates.iter().enumerate() {
-            let suffix = if is_translation(&self.tree, k) {
-                "force"
-            } else {
+            let suffix = if self.rotational.get(k).copied().unwrap_or(true) {
                 "moment"
+            } else {
+                "force"
             };
             t.push_kind(
                 &format!("{name}_{suffix}"),
@@ -243,5 +280,22 @@ impl Human3Id {
     pub fn column(&self, coordinate: &str) -> Option<Vec<f64>> {
         let k = self.tree.coordinate(coordinate)?;
         Some(self.generalised.iter().map(|g| g[k]).collect())
+    }
+
+    /// Generalised force series of one coordinate with the forces of the coordinates coupled
+    /// to it added by virtual work ([`Coupling::fold`], dependents of dependents first): the
+    /// load on `coordinate` when the couplers hold (equal to [`Self::column`] without couplers).
+    pub fn constrained_column(&self, coordinate: &str) -> Option<Vec<f64>> {
+        let k = self.tree.coordinate(coordinate)?;
+        let mut out = Vec::with_capacity(self.generalised.len());
+        let mut g = Vec::new();
+        for (i, gi) in self.generalised.iter().enumerate() {
+            g.clone_from(gi);
+            for c in self.couplings.iter().rev() {
+                c.fold(self.q[i][c.independent], &mut g);
+            }
+            out.push(g[k]);
+        }
+        Some(out)
     }
 }

@@ -5,8 +5,11 @@
 //! `τ = D(q)q̈ + C(q, q̇)q̇ + G(q) − J_GRFᵀ F_ext` give each motor's demand; the knee peaks at
 //! ≈ 70 N·m and a 100 N·m motor is chosen; the brackets' FEA stress is scaled to our peaks.
 //!
-//! - [`osim`]: OpenSim 4 `.osim` reader (bodies, joint frames, CustomJoint functions);
-//!   [`spline`]: OpenSim's `SimmSpline`;
+//! - [`osim`]: OpenSim 4 `.osim` reader (bodies, joint frames, CustomJoint functions,
+//!   coordinate couplers); [`osim_function`]: OpenSim's function types (`PolynomialFunction`,
+//!   `PiecewiseLinearFunction`, `GCVSpline`, `MultiplierFunction`, …); [`spline`]: OpenSim's
+//!   `SimmSpline`; [`gcv_spline`]: the interpolating natural spline of a `GCVSpline`;
+//!   [`coupler`]: `CoordinateCouplerConstraint` and OpenSim's coordinate motion types;
 //! - [`human`]: the planar human body (pelvis + torso = trunk, femur, tibia, foot) and the map
 //!   from OpenSim coordinates to our q;
 //! - [`inverse`]: τ = Dq̈ + Cq̇ + G − J_GRFᵀF_ext with foot loads; [`prepare`]: filtering,
@@ -17,8 +20,11 @@
 //! - [`motor`]: the catalogue and the choice rule; [`duty`]: the motor check of a robot's own
 //!   motion (peak, thermal, envelope at every sample); [`structure`]: bracket stress scaling.
 
+mod band;
+pub mod coupler;
 pub mod duty;
 pub mod error;
+pub mod gcv_spline;
 pub mod human;
 pub mod human3;
 pub mod inertia3;
@@ -28,6 +34,7 @@ pub mod lumbar;
 pub mod motion_file;
 pub mod motor;
 pub mod osim;
+pub mod osim_function;
 pub mod pipeline;
 pub mod prepare;
 pub mod rnea3;
@@ -44,8 +51,10 @@ pub mod torque_check;
 pub mod tree_osim;
 pub mod tree_robot;
 
+pub use coupler::{Coupler, Coupling};
 pub use duty::{DUTY_RULE, DutyReport, JointDuty, MotorDuty};
 pub use error::SizingError;
+pub use gcv_spline::GcvSpline;
 pub use human::{CoordinateNames, HumanModel, HumanOptions, KneeChoice, TrunkParts};
 pub use human3::{Human3Id, Human3Inputs, human3_inverse_dynamics, run_human3};
 pub use inertia3::{merge3, segment_inertias_3d};
@@ -58,6 +67,7 @@ pub use motor::{
     choose_motor, choose_motor_or_report,
 };
 pub use osim::{AxisFunction, OsimBody, OsimFrame, OsimJoint, OsimModel, TransformAxis};
+pub use osim_function::function_from_xml;
 pub use pipeline::{HumanId, HumanInputs, foot_mapping, human_inverse_dynamics, run_human};
 pub use prepare::{OpensimCoordinates, loads_on_grid, motion_from_ik, restrict_to};
 pub use rnea3::{

@@ -1,21 +1,24 @@
-//! Reader of OpenSim 4 model files (`.osim`, XML): bodies and joints, as far as the planar
-//! sizing model needs them.
+//! Reader of OpenSim 4 model files (`.osim`, XML): bodies, joints and coordinate couplers, as
+//! far as the sizing models need them.
 //!
 //! Read: every `<Body>` of the `<BodySet>` (`mass`, `mass_center` x y z, `inertia`
 //! Ixx Iyy Izz Ixy Ixz Iyz about the COM in the body frame); every joint of the `<JointSet>`
 //! (its element name is its type: `PinJoint`, `WeldJoint`, `CustomJoint`, …), its
 //! `socket_parent_frame`/`socket_child_frame` resolved through the joint's own
 //! `PhysicalOffsetFrame`s (`socket_parent` body path, `translation`, `orientation`), its
-//! coordinates, and for a `CustomJoint` the six `TransformAxis` functions (`Constant`,
-//! `LinearFunction`, `SimmSpline`, `MultiplierFunction` of those). Anything else is kept as
+//! coordinates, and for a `CustomJoint` the six `TransformAxis` functions (OpenSim's function
+//! types, [`crate::osim_function`]); every `CoordinateCouplerConstraint` of the
+//! `<ConstraintSet>` ([`crate::coupler`]). A function this reader does not evaluate is kept as
 //! [`AxisFunction::Unsupported`] with its element name, so the model builder can say which
-//! function it cannot use. The OpenSim 3 format (`<joint>` inside `<Body>`) is reported as
-//! unsupported. Errors carry the file, the line and the element.
+//! function it cannot use; malformed coefficients are an error naming the function and its
+//! owner. The OpenSim 3 format (`<joint>` inside `<Body>`) is reported as unsupported.
+//! Errors carry the file, the line and the element.
 
 use roxmltree::{Document, Node};
 
+use crate::coupler::Coupler;
 use crate::error::SizingError;
-use crate::spline::SimmSpline;
+pub use crate::osim_function::AxisFunction;
 
 /// One rigid body of the model.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,41 +44,6 @@ pub struct OsimFrame {
     pub orientation_rad: [f64; 3],
 }
 
-/// A function of one coordinate along one `TransformAxis` of a `CustomJoint`.
-#[derive(Debug, Clone, PartialEq)]
-pub enum AxisFunction {
-    /// A constant value.
-    Constant(f64),
-    /// `a·q + b`.
-    Linear {
-        /// Slope.
-        a: f64,
-        /// Intercept.
-        b: f64,
-    },
-    /// `scale · spline(q)` (a bare `SimmSpline` has scale 1).
-    Spline {
-        /// The spline.
-        spline: SimmSpline,
-        /// The `MultiplierFunction` scale.
-        scale: f64,
-    },
-    /// A function type this reader does not evaluate (element name kept for the message).
-    Unsupported(String),
-}
-
-impl AxisFunction {
-    /// Value at `q` (None for unsupported functions).
-    pub fn value(&self, q: f64) -> Option<f64> {
-        match self {
-            AxisFunction::Constant(v) => Some(*v),
-            AxisFunction::Linear { a, b } => Some(a * q + b),
-            AxisFunction::Spline { spline, scale } => Some(scale * spline.value(q)),
-            AxisFunction::Unsupported(_) => None,
-        }
-    }
-}
-
 /// One `TransformAxis` of a `CustomJoint`'s `SpatialTransform`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TransformAxis {
@@ -87,6 +55,9 @@ pub struct TransformAxis {
     pub axis: [f64; 3],
     /// The function of the coordinate.
     pub function: AxisFunction,
+    /// The function element is a `LinearFunction` of slope ±1: OpenSim's test for a pure
+    /// rotation or translation, which sets the coordinate's motion type (`CustomJoint.cpp`).
+    pub unit_linear: bool,
 }
 
 /// One joint of the model.
@@ -121,6 +92,8 @@ pub struct OsimModel {
     pub bodies: Vec<OsimBody>,
     /// Joints in file order.
     pub joints: Vec<OsimJoint>,
+    /// The `CoordinateCouplerConstraint`s of the `<ConstraintSet>`, in file order.
+    pub couplers: Vec<Coupler>,
 }
 
 impl OsimModel {
@@ -176,12 +149,14 @@ impl OsimModel {
         for j in objects(joint_set) {
             joints.push(cx.joint(j)?);
         }
+        let couplers = cx.couplers(model)?;
         Ok(OsimModel {
             origin: origin.into(),
             name: model.attribute("name").unwrap_or("").to_string(),
             gravity_mps2,
             bodies,
             joints,
+            couplers,
         })
     }
 
@@ -200,29 +175,37 @@ impl OsimModel {
         self.joints.iter().find(|j| j.child.body == child)
     }
 
+    /// The enforced coupler whose dependent coordinate is `coordinate`, if any.
+    pub fn coupler_of(&self, coordinate: &str) -> Option<&Coupler> {
+        self.couplers
+            .iter()
+            .find(|c| c.enforced && c.dependent == coordinate)
+    }
+
     /// Sum of all body masses, kg.
     pub fn total_mass_kg(&self) -> f64 {
         self.bodies.iter().map(|b| b.mass_kg).sum()
     }
 }
 
-fn child<'a, 'i>(n: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
+pub(crate) fn child<'a, 'i>(n: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
     n.children().find(|c| c.has_tag_name(tag))
 }
 
-fn objects<'a, 'i>(set: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
+pub(crate) fn objects<'a, 'i>(set: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
     child(set, "objects")
         .into_iter()
         .flat_map(|o| o.children().filter(|c| c.is_element()))
 }
 
-struct Ctx<'d, 'i> {
-    doc: &'d Document<'i>,
-    origin: &'d str,
+/// The document being read and its name, for messages.
+pub(crate) struct Ctx<'d, 'i> {
+    pub(crate) doc: &'d Document<'i>,
+    pub(crate) origin: &'d str,
 }
 
 impl Ctx<'_, '_> {
-    fn err(&self, n: Node, message: impl Into<String>) -> SizingError {
+    pub(crate) fn err(&self, n: Node, message: impl Into<String>) -> SizingError {
         let line = self.doc.text_pos_at(n.range().start).row;
         let element = match n.attribute("name") {
             Some(name) => format!("{} name=\"{}\"", n.tag_name().name(), name),
@@ -248,7 +231,7 @@ impl Ctx<'_, '_> {
             .collect()
     }
 
-    fn fixed<const N: usize>(&self, n: Node) -> Result<[f64; N], SizingError> {
+    pub(crate) fn fixed<const N: usize>(&self, n: Node) -> Result<[f64; N], SizingError> {
         let v = self.numbers(n)?;
         v.clone()
             .try_into()
@@ -259,7 +242,11 @@ impl Ctx<'_, '_> {
         self.fixed::<3>(n)
     }
 
-    fn required<'a, 'i>(&self, n: Node<'a, 'i>, tag: &str) -> Result<Node<'a, 'i>, SizingError> {
+    pub(crate) fn required<'a, 'i>(
+        &self,
+        n: Node<'a, 'i>,
+        tag: &str,
+    ) -> Result<Node<'a, 'i>, SizingError> {
         child(n, tag).ok_or_else(|| self.err(n, format!("missing <{tag}>")))
     }
 
@@ -325,7 +312,7 @@ impl Ctx<'_, '_> {
         let mut transform = Vec::new();
         if let Some(st) = child(j, "SpatialTransform") {
             for ax in st.children().filter(|n| n.has_tag_name("TransformAxis")) {
-                transform.push(self.axis(ax)?);
+                transform.push(self.axis(ax, &name)?);
             }
         }
         Ok(OsimJoint {
@@ -339,8 +326,8 @@ impl Ctx<'_, '_> {
         })
     }
 
-    fn axis(&self, ax: Node) -> Result<TransformAxis, SizingError> {
-        let coordinates = child(ax, "coordinates")
+    fn axis(&self, ax: Node, joint: &str) -> Result<TransformAxis, SizingError> {
+        let coordinates: Vec<String> = child(ax, "coordinates")
             .and_then(|c| c.text())
             .map(|t| t.split_whitespace().map(String::from).collect())
             .unwrap_or_default();
@@ -348,53 +335,25 @@ impl Ctx<'_, '_> {
             .children()
             .find(|c| c.is_element() && c.attribute("name") == Some("function"))
             .ok_or_else(|| self.err(ax, "missing its function"))?;
+        let name = ax.attribute("name").unwrap_or("").to_string();
+        let owner = format!(
+            "function of joint `{joint}`, {name} (coordinate {})",
+            if coordinates.is_empty() {
+                "none".to_string()
+            } else {
+                coordinates.join(", ")
+            }
+        );
+        let function = self.function(f, &owner)?;
+        let unit_linear = f.has_tag_name("LinearFunction")
+            && matches!(function, AxisFunction::Linear { a, .. } if a == 1.0 || a == -1.0);
         Ok(TransformAxis {
-            name: ax.attribute("name").unwrap_or("").to_string(),
+            name,
             coordinates,
             axis: self.vec3(self.required(ax, "axis")?)?,
-            function: self.function(f)?,
+            function,
+            unit_linear,
         })
-    }
-
-    fn function(&self, f: Node) -> Result<AxisFunction, SizingError> {
-        Ok(match f.tag_name().name() {
-            "Constant" => AxisFunction::Constant(self.fixed::<1>(self.required(f, "value")?)?[0]),
-            "LinearFunction" => {
-                let [a, b] = self.fixed::<2>(self.required(f, "coefficients")?)?;
-                AxisFunction::Linear { a, b }
-            }
-            "SimmSpline" => AxisFunction::Spline {
-                spline: self.spline(f)?,
-                scale: 1.0,
-            },
-            "MultiplierFunction" => {
-                let scale = self.fixed::<1>(self.required(f, "scale")?)?[0];
-                let inner = self
-                    .required(f, "function")?
-                    .children()
-                    .find(|c| c.is_element())
-                    .ok_or_else(|| self.err(f, "<function> holds no function"))?;
-                match self.function(inner)? {
-                    AxisFunction::Constant(v) => AxisFunction::Constant(scale * v),
-                    AxisFunction::Linear { a, b } => AxisFunction::Linear {
-                        a: scale * a,
-                        b: scale * b,
-                    },
-                    AxisFunction::Spline { spline, scale: s } => AxisFunction::Spline {
-                        spline,
-                        scale: s * scale,
-                    },
-                    u @ AxisFunction::Unsupported(_) => u,
-                }
-            }
-            other => AxisFunction::Unsupported(other.to_string()),
-        })
-    }
-
-    fn spline(&self, f: Node) -> Result<SimmSpline, SizingError> {
-        let x = self.numbers(self.required(f, "x")?)?;
-        let y = self.numbers(self.required(f, "y")?)?;
-        SimmSpline::new(x, y).map_err(|e| self.err(f, e.to_string()))
     }
 }
 

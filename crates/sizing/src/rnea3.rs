@@ -145,6 +145,10 @@ pub fn function_derivatives(f: &AxisFunction, q: f64) -> Result<(f64, f64, f64),
                 format!("function {n} cannot be evaluated"),
             ));
         }
+        // OpenSim's other function types (`crate::osim_function`): exact derivatives.
+        other => other
+            .derivatives(q)
+            .ok_or_else(|| SizingError::invalid("tree", "a function cannot be evaluated"))?,
     })
 }
 

@@ -79,6 +79,17 @@ impl SimmSpline {
         self.b[k] + dx * (2.0 * self.c[k] + 3.0 * dx * self.d[k])
     }
 
+    /// Second derivative at `t`, as OpenSim's `SimmSpline::calcDerivative` of order 2: `2c + 6d·dx`
+    /// inside the knots, 0 outside (the linear extrapolation).
+    pub fn second_derivative(&self, t: f64) -> f64 {
+        let n = self.x.len();
+        if t < self.x[0] || t > self.x[n - 1] {
+            return 0.0;
+        }
+        let k = self.interval(t);
+        2.0 * self.c[k] + 6.0 * (t - self.x[k]) * self.d[k]
+    }
+
     /// Mean value over the knot range, ∫ s dx / (x_n − x_0) (exact for the cubic pieces).
     pub fn mean(&self) -> f64 {
         let n = self.x.len();
@@ -178,6 +189,35 @@ mod tests {
             let df = -1.2 + t + 2.1 * t * t;
             assert_relative_eq!(s.slope(t), df, epsilon = 1e-11);
         }
+    }
+
+    #[test]
+    fn first_and_second_derivatives_are_continuous_at_the_knots() {
+        // A cubic spline is C² (closed-form property): one-sided limits agree at every
+        // interior knot, and every knot is reproduced.
+        let xs = vec![-0.8, -0.35, 0.1, 0.42, 0.9, 1.3, 1.95, 2.4];
+        let ys = vec![0.012, -0.004, 0.021, 0.035, 0.018, -0.010, 0.006, 0.030];
+        let s = SimmSpline::new(xs.clone(), ys.clone()).unwrap();
+        let e = 1e-9;
+        for (i, (&x, &y)) in xs.iter().zip(&ys).enumerate() {
+            assert_relative_eq!(s.value(x), y, epsilon = 1e-15);
+            if i == 0 || i == xs.len() - 1 {
+                continue;
+            }
+            assert_relative_eq!(s.slope(x - e), s.slope(x + e), epsilon = 1e-8);
+            assert_relative_eq!(
+                s.second_derivative(x - e),
+                s.second_derivative(x + e),
+                epsilon = 1e-6
+            );
+        }
+        // Second derivative against a central difference of the exact slope.
+        for t in [-0.5, 0.3, 1.1, 2.2] {
+            let h = 1e-6;
+            let fd = (s.slope(t + h) - s.slope(t - h)) / (2.0 * h);
+            assert_relative_eq!(s.second_derivative(t), fd, epsilon = 1e-6);
+        }
+        assert_eq!(s.second_derivative(3.0), 0.0);
     }
 
     #[test]

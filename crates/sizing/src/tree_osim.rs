@@ -5,9 +5,12 @@
 //! - `CustomJoint`: its `SpatialTransform`'s translations (along the joint frame's axes, in
 //!   the parent offset frame: `translation1..3`) first, then `rotation1..3` about their axes as
 //!   a body-fixed sequence (each axis turns with the previous rotations), the way Simbody's
-//!   function-based mobiliser composes them; each axis's function is `LinearFunction`,
-//!   `Constant`, `SimmSpline` or a `MultiplierFunction` of those, of at most one coordinate.
-//!   Axes whose function is the constant 0 are left out.
+//!   function-based mobiliser composes them; each axis's function is one of OpenSim's function
+//!   types ([`crate::osim_function`]: `Constant`, `LinearFunction`, `PolynomialFunction`,
+//!   `SimmSpline`, `PiecewiseLinearFunction`, `GCVSpline`, `MultiplierFunction` of those), of
+//!   at most one coordinate. Axes whose function is the constant 0 are left out. A coordinate
+//!   set by a `CoordinateCouplerConstraint` (the Rajagopal patella) stays a coordinate of the
+//!   tree; [`crate::coupler`] gives its motion.
 //! - `PinJoint`: a rotation about the joint frame's z axis; `WeldJoint`: fixed.
 //! - Any other type (BallJoint, UniversalJoint, …) or an axis depending on two coordinates
 //!   cannot be mapped: [`SizingError::Joint`] names the joint.
@@ -81,7 +84,7 @@ pub fn tree_from_osim(m: &OsimModel) -> Result<Tree, SizingError> {
                                 m,
                                 &j.name,
                                 format!(
-                                    "{}: function {f} is not supported (Constant, LinearFunction, SimmSpline, MultiplierFunction are)",
+                                    "{}: function {f} is not supported (Constant, LinearFunction, PolynomialFunction, SimmSpline, NaturalCubicSpline, PiecewiseLinearFunction, GCVSpline, MultiplierFunction are)",
                                     a.name
                                 ),
                             ));
