@@ -13,10 +13,10 @@ OpenSim 4.6's InverseDynamicsTool (PyPI package `opensim`) on
   excluded   Muscles
 Writes fixtures/opensim/subject01_planar_id.sto (OpenSim's own .sto writer) and prints
 the right/left-stride peaks of hip, knee and ankle moments for comparison with
-/work/shared/reference/opensim-id-notes.md point 6.
+../shared/reference/opensim-id-notes.md point 6.
 
-Usage:  python3 -m venv /work/venv-sizing && /work/venv-sizing/bin/pip install opensim
-        /work/venv-sizing/bin/python tools/opensim_id.py [--data DIR] [--out FILE]
+Usage:  python3 -m venv target/venv-osim && target/venv-osim/bin/pip install opensim
+        target/venv-osim/bin/python tools/opensim_id.py [--data DIR] [--out FILE]
 Never called from cargo; the committed output is the reference.
 """
 

@@ -15,8 +15,8 @@ Writes fixtures/opensim/subject01_3d_id.sto (OpenSim's own .sto writer), prints 
 first complete right stride's (0.618-1.853 s) peaks of the leg moments and the wall time of
 tool.run() (median of --repeat runs; docs/performance-sizing.md).
 
-Usage:  python3 -m venv /tmp/venvs/osim && /tmp/venvs/osim/bin/pip install opensim==4.6 numpy
-        /tmp/venvs/osim/bin/python tools/opensim_id3d.py [--data DIR] [--out FILE] [--repeat N]
+Usage:  python3 -m venv target/venv-osim && target/venv-osim/bin/pip install opensim==4.6 numpy
+        target/venv-osim/bin/python tools/opensim_id3d.py [--data DIR] [--out FILE] [--repeat N]
 Never called from cargo; the committed output is the reference.
 """
 

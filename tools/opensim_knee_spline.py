@@ -5,7 +5,7 @@ Writes fixtures/opensim/knee_spline.json: the knots of knee_r's translation1 (x)
 translation2 (y) SimmSplines read from ../shared/data/subject01/planar/subject01.osim through
 the OpenSim API, and OpenSim's value and first derivative at test angles (including two
 outside the knot range). `crates/sizing/tests/osim.rs` checks our SimmSpline against it.
-Usage: /work/venv-sizing/bin/python tools/opensim_knee_spline.py
+Usage: target/venv-osim/bin/python tools/opensim_knee_spline.py
 """
 import json
 import os

@@ -8,7 +8,7 @@ fixtures/pso/pyswarms_handlers.json. `random` is left out (it draws random numbe
 pyswarms' `BoundaryHandler` keeps the previous position in `.memory` (for intermediate
 and shrink); it is set to x0 before the call, as GlobalBestPSO.optimize does.
 
-Usage: /tmp/venvs/pso/bin/python tools/pso_pyswarms_handlers.py
+Usage: target/venv-pso/bin/python tools/pso_pyswarms_handlers.py
 """
 import json
 import os

@@ -20,8 +20,8 @@ best costs, median, lower and upper quartile (numpy's default linear interpolati
 same rule as xtask's pso-bench --table), mean, min and max. "holdout": pyswarms' defaults
 on Rastrigin over seeds 20-79, to check the ranking found on seeds 0-19 on other seeds.
 
-Usage: /tmp/venvs/pso/bin/python tools/pso_pyswarms_settings.py
-(venv: python3 -m venv /tmp/venvs/pso && /tmp/venvs/pso/bin/pip install pyswarms==1.3.0 numpy)
+Usage: target/venv-pso/bin/python tools/pso_pyswarms_settings.py
+(venv: python3 -m venv target/venv-pso && target/venv-pso/bin/pip install pyswarms==1.3.0 numpy)
 """
 import json
 import logging

@@ -5,8 +5,6 @@
 //! forces; `fixtures/walk/balanced_qp.json`, the whole-body QP) walking on it.
 
 use anyhow::Result;
-use biped_sim::balance::Walker;
-use biped_sim::stride::StridePlan;
 
 use crate::cli;
 use crate::walk_balanced_report::{number_cell, rms_cell, verdict};
@@ -41,7 +39,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     write_plan_files(&plan, summary.as_ref(), &walker, &dir)?;
     let plant = &walker.plant;
     let check = plan.check(&plant.model, &plant.contact);
-    let dev = deviation_from_human(&plan, &walker);
+    let dev = biped_scenario::walk::plan_deviation_from_human(&plan, &walker);
     let mean = dev.iter().sum::<f64>() / 6.0;
     rep.summary(
         "stride_plan",
@@ -288,17 +286,3 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
     Ok(())
 }
 
-/// RMS distance of the plan's joints from the human reference over one stride, degrees.
-pub fn deviation_from_human(plan: &StridePlan, walker: &Walker) -> [f64; 6] {
-    let m = plan.node_count();
-    let mut sum = [0.0; 6];
-    for i in 0..m {
-        let t = plan.period_s * i as f64 / m as f64;
-        let (q, _, _) = plan.joints(t);
-        let (h, _, _) = walker.plant.target.joints(t);
-        for j in 0..6 {
-            sum[j] += (q[j] - h[j]).powi(2);
-        }
-    }
-    sum.map(|v| (v / m as f64).sqrt().to_degrees())
-}

@@ -119,6 +119,21 @@ pub fn plan_for(
     Ok(out?)
 }
 
+/// RMS distance of the plan's joints from the human reference over one stride, degrees.
+pub fn plan_deviation_from_human(plan: &StridePlan, walker: &Walker) -> [f64; 6] {
+    let m = plan.node_count();
+    let mut sum = [0.0; 6];
+    for i in 0..m {
+        let t = plan.period_s * i as f64 / m as f64;
+        let (q, _, _) = plan.joints(t);
+        let (h, _, _) = walker.plant.target.joints(t);
+        for j in 0..6 {
+            sum[j] += (q[j] - h[j]).powi(2);
+        }
+    }
+    sum.map(|v| (v / m as f64).sqrt().to_degrees())
+}
+
 /// The one-line note of a planned stride: how far from the human, how consistent.
 pub fn plan_note(summary: &PlanSummary) -> String {
     let d = summary.rms_joint_deviation_deg;
