@@ -81,6 +81,9 @@ pub struct Args {
         help_heading = "Free walk (mode balanced)"
     )]
     pub noise_deg: Option<f64>,
+    /// The plant's joint stops: the leg joints limited to the robot's ranges (as the MJCF).
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub joint_stops: bool,
     /// The controller's state: `oracle` (the plant's true state) or `sensors` (estimated
     /// from joint encoders, the trunk IMU and the sole force sensors alone) [default: oracle].
     #[arg(long, help_heading = "Free walk (mode balanced)")]
@@ -273,6 +276,7 @@ impl Args {
             ground: self.ground.clone(),
             slope_deg: self.slope_deg,
             noise_deg: self.noise_deg,
+            joint_stops: self.joint_stops,
             estimator: self.estimator.clone(),
             sensor_delay_ms: self.sensor_delay_ms,
             torque_limit_nm: self

@@ -222,6 +222,7 @@ pub fn build_walker(
     if let Some(f) = req.shape_swing_fade {
         settings.shape_swing_fade = f;
     }
+    settings.joint_stops = req.joint_stops;
     settings
         .validate()
         .map_err(|e| spec("params", e.to_string()))?;

@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 40] = [
+    pub const FIELDS: [&'static str; 41] = [
         "schema_version",
         "mode",
         "seconds",
@@ -38,6 +38,7 @@ impl WalkRequest {
         "ground",
         "slope_deg",
         "noise_deg",
+        "joint_stops",
         "estimator",
         "sensor_delay_ms",
         "torque_limit_nm",
@@ -86,6 +87,7 @@ impl WalkRequest {
             ("ground", self.ground.is_some()),
             ("slope_deg", self.slope_deg.is_some()),
             ("noise_deg", self.noise_deg.is_some()),
+            ("joint_stops", self.joint_stops),
             ("estimator", self.estimator.is_some()),
             ("sensor_delay_ms", self.sensor_delay_ms.is_some()),
             ("torque_limit_nm", self.torque_limit_nm.is_some()),

@@ -16,6 +16,7 @@ fn full() -> WalkRequest {
         ground: Some("scone".into()),
         slope_deg: Some(1.0),
         noise_deg: Some(0.5),
+        joint_stops: true,
         estimator: Some("sensors".into()),
         sensor_delay_ms: Some(1.0),
         torque_limit_nm: Some(TorqueLimitChoice::Values([

@@ -21,8 +21,7 @@ use serde_json::Value;
 
 pub use build::{
     BuiltWalker, COMMITTED_SOURCE, DEFAULT_MOTOR, build_walker, plan_deviation_from_human,
-    plan_for, plan_note, request_motor,
-    request_robot, tune_config,
+    plan_for, plan_note, request_motor, request_robot, tune_config,
 };
 pub use check::TUNE_WEIGHT_NAMES;
 pub use free::{FreeWalk, run_free, scan_json};

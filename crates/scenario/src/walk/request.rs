@@ -222,6 +222,10 @@ pub struct WalkRequest {
     /// Joint-angle sensor noise, degrees RMS, in [0, 10] (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise_deg: Option<f64>,
+    /// The plant's joint stops: the leg joints limited to the robot's ranges, as the exported
+    /// MJCF limits them (default: off, the committed sets' walks).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub joint_stops: bool,
     /// The controller's state: `oracle` (the plant's true state, default: the committed
     /// sets' walks) or `sensors` (estimated from the sensors alone, issue 23).
     #[serde(default, skip_serializing_if = "Option::is_none")]

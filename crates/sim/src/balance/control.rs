@@ -59,6 +59,9 @@ pub struct Walker {
     pub(crate) table: Box<PlacementTable>,
     pub(crate) trunk_com_local: [f64; 2],
     pub(crate) plan: Option<std::sync::Arc<StridePlan>>,
+    /// The leg joints' ranges (min, max), rad, for the plant's joint stops
+    /// ([`crate::balance::joint_stops`]; unlimited unless built from a robot).
+    pub joint_ranges: [(f64, f64); NJOINT],
 }
 
 /// The balanced walk's state: dynamics state and the controller's memory (`Copy`).
@@ -136,6 +139,7 @@ impl Walker {
             settings,
             trunk_com_local,
             plan: None,
+            joint_ranges: [(f64::NEG_INFINITY, f64::INFINITY); NJOINT],
         };
         w.tabulate();
         Ok(w)
@@ -207,6 +211,9 @@ impl Walker {
         for j in 0..NJOINT {
             q_force[3 + j] += info.alloc.tau[j];
         }
+        if self.settings.joint_stops {
+            self.add_stops(&st.q, &st.qd, &mut q_force);
+        }
         if ext.push_n != [0.0, 0.0] {
             add_point_force(
                 &ws.data,
@@ -232,6 +239,16 @@ impl Walker {
         self.finish_step(p, s, &mut info, load, t, swing_phase);
         s.dyn_state = next;
         Ok(info)
+    }
+
+    /// Adds the plant's joint-stop torques at (q, q̇) to a generalised force.
+    pub(crate) fn add_stops(&self, q: &[f64; NQ], qd: &[f64; NQ], q_force: &mut [f64; NQ]) {
+        let jq: [f64; NJOINT] = std::array::from_fn(|j| q[3 + j]);
+        let jqd: [f64; NJOINT] = std::array::from_fn(|j| qd[3 + j]);
+        let t = crate::balance::joint_stops::stop_torques(&self.joint_ranges, &jq, &jqd);
+        for j in 0..NJOINT {
+            q_force[3 + j] += t[j];
+        }
     }
 
     /// The controller's part of a step on `view` (targets, desired accelerations, the

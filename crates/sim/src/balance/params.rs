@@ -249,6 +249,10 @@ pub struct BalanceSettings {
     /// Which joint kinds' reshaping fades out over the swing (module
     /// [`crate::balance::shape`]); none by default.
     pub shape_swing_fade: crate::balance::shape::SwingFade,
+    /// The plant's joint stops: the leg joints limited to the robot's ranges as the exported
+    /// MJCF limits them (module [`crate::balance::joint_stops`]); off by default (the
+    /// committed sets were tuned without them).
+    pub joint_stops: bool,
 }
 
 impl Default for BalanceSettings {
@@ -260,6 +264,7 @@ impl Default for BalanceSettings {
             min_step_fraction: 0.3,
             phase_blend_s: 0.1,
             toe_off_phase: 0.635,
+            joint_stops: false,
             strike_window_phase: 0.8,
             max_wait_s: 0.15,
             planned_force_share: 0.0,

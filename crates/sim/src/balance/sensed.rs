@@ -89,6 +89,9 @@ impl SensedPlant {
         for j in 0..NJOINT {
             q_force[3 + j] += tau[j];
         }
+        if walker.settings.joint_stops {
+            walker.add_stops(&st.q, &st.qd, &mut q_force);
+        }
         if push_n != [0.0, 0.0] {
             add_point_force(
                 &ws.data,

@@ -123,7 +123,9 @@ pub fn balanced_walker(
     params: BalanceParams,
     settings: BalanceSettings,
 ) -> Result<Walker, SimError> {
-    Walker::new(balanced_plant(robot, ground, slope_rad)?, params, settings)
+    let mut w = Walker::new(balanced_plant(robot, ground, slope_rad)?, params, settings)?;
+    w.joint_ranges = crate::balance::joint_stops::leg_ranges(robot);
+    Ok(w)
 }
 
 impl Walker {
