@@ -17,6 +17,7 @@ use serde_json::{Value, json};
 
 use crate::error::ScenarioError;
 use crate::walk::build::BuiltWalker;
+use crate::walk::quality::Quality;
 use crate::walk::request::{PushSpec, WalkRequest};
 
 /// Streams every step's commanded torques and joint rates into the motor check, and
@@ -25,6 +26,7 @@ struct Observer {
     duty: MotorDuty<6>,
     recorder: Option<BalanceRecorder>,
     settle_s: f64,
+    quality: Quality,
 }
 
 impl StepObserver for Observer {
@@ -32,11 +34,13 @@ impl StepObserver for Observer {
         if let Some(r) = self.recorder.as_mut() {
             r.on_step(w, s, i, ws);
         }
+        self.quality.push_ranges(w, s);
         if s.dyn_state.t < self.settle_s {
             return;
         }
         let omega: [f64; 6] = std::array::from_fn(|j| s.dyn_state.qd[3 + j]);
         self.duty.push(&i.alloc.tau, &omega);
+        self.quality.push(s, i, ws);
     }
 }
 
@@ -58,6 +62,8 @@ pub struct FreeWalk {
     pub spread: Option<Option<PushSpread>>,
     /// The commanded torques against the motor.
     pub motor_check: DutyReport,
+    /// Smoothness, swing clearance, joint ranges (after the settling time).
+    pub quality: Quality,
     /// Wall time of the walk itself, s.
     pub wall_s: f64,
 }
@@ -90,6 +96,10 @@ pub fn run_free(
         duty: MotorDuty::new(built.motor.clone()),
         recorder: record.then(|| BalanceRecorder::new(req.record_every.max(1), &start)),
         settle_s: opts.settle_s,
+        quality: Quality::new(
+            w.plant.dt(),
+            ((req.seconds - opts.settle_s).max(0.0) / w.plant.dt()) as usize + 1,
+        ),
     };
     let t0 = Instant::now();
     let run = run_balanced(w, &start, &opts, &mut obs);
@@ -130,6 +140,7 @@ pub fn run_free(
         user_pushes: req.push.clone().unwrap_or_default(),
         spread,
         motor_check,
+        quality: obs.quality,
         wall_s,
     })
 }
@@ -148,6 +159,18 @@ impl FreeWalk {
             self.wall_s,
         );
         v["motor_check"] = self.motor_check.json();
+        let q = &self.quality;
+        let share = q.power_share_above_cutoff();
+        let excess = q.range_excess_rad();
+        let mut per = serde_json::Map::new();
+        let mut beyond = serde_json::Map::new();
+        for (j, name) in JOINT_NAMES.iter().enumerate() {
+            per.insert((*name).into(), json!(share[j]));
+            beyond.insert((*name).into(), json!(excess[j].to_degrees()));
+        }
+        v["torque_power_above_25hz_share"] = Value::Object(per);
+        v["joint_range_exceeded_deg"] = Value::Object(beyond);
+        v["min_swing_clearance_mm"] = json!(q.min_swing_clearance_m().map(|m| m * 1e3));
         if let Some(sc) = &self.scan {
             v["push_scan"] = scan_json(sc);
         }

@@ -10,6 +10,7 @@
 pub mod build;
 pub mod check;
 pub mod free;
+pub mod quality;
 pub mod request;
 pub mod studies;
 pub mod tune;
