@@ -31,7 +31,15 @@ workspace:
 
 # The free robot walks on its own (issue 10): 10 s with figures, push test
 walk-balanced:
-    cargo xtask walk --mode balanced --seconds 10 --push-test --out target/walk-balanced --json
+    cargo xtask walk --seconds 10 --push-test --out target/walk-balanced --json
+
+# Pushes at 24 moments over a stride, 30 N.s both ways (issue 22's protocol)
+walk-pushes:
+    cargo xtask walk --seconds 10 --push-random 24 --push-ns 30
+
+# The controller on its sensors alone (issue 23)
+walk-sensors:
+    cargo xtask walk --seconds 10 --estimator sensors --json
 
 # Robustness table of the free walk (docs/walking.md)
 walk-robustness:
