@@ -27,6 +27,9 @@ struct Observer {
     recorder: Option<BalanceRecorder>,
     settle_s: f64,
     quality: Quality,
+    /// The joint rates at the start of the coming step (the last state seen): the speed the
+    /// controller's torque bound used, so the envelope is checked at the same sample.
+    qd_before: [f64; 6],
 }
 
 impl StepObserver for Observer {
@@ -36,9 +39,11 @@ impl StepObserver for Observer {
         }
         self.quality.push_ranges(w, s);
         if s.dyn_state.t < self.settle_s {
+            self.qd_before = std::array::from_fn(|j| s.dyn_state.qd[3 + j]);
             return;
         }
-        let omega: [f64; 6] = std::array::from_fn(|j| s.dyn_state.qd[3 + j]);
+        let omega = self.qd_before;
+        self.qd_before = std::array::from_fn(|j| s.dyn_state.qd[3 + j]);
         self.duty.push(&i.alloc.tau, &omega);
         self.quality.push(s, i, ws);
     }
@@ -96,6 +101,7 @@ pub fn run_free(
         duty: MotorDuty::new(built.motor.clone()),
         recorder: record.then(|| BalanceRecorder::new(req.record_every.max(1), &start)),
         settle_s: opts.settle_s,
+        qd_before: std::array::from_fn(|j| start.dyn_state.qd[3 + j]),
         quality: Quality::new(
             w.plant.dt(),
             ((req.seconds - opts.settle_s).max(0.0) / w.plant.dt()) as usize + 1,
