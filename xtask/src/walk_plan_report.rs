@@ -285,4 +285,3 @@ pub fn committed_walk(rep: &mut crate::report::Report, cw: &CommittedWalk) -> Re
     );
     Ok(())
 }
-

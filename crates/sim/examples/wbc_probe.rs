@@ -7,8 +7,8 @@
 //! QP weights; remove `whole_body_qp` for computed torque, `plan` for the human reference):
 //! settings live in files, not in environment variables (issue 24).
 use biped_sim::balance::{
-    BalanceSettings, BalanceStep, GroundChoice, RunOptions, StepObserver, WalkerState,
-    read_tuned, run_balanced, tuned_walker,
+    BalanceSettings, BalanceStep, GroundChoice, RunOptions, StepObserver, WalkerState, read_tuned,
+    run_balanced, tuned_walker,
 };
 use biped_sim::{Workspace, balance::Walker};
 

@@ -46,12 +46,16 @@ fn a_control_cycle_allocates_nothing() {
         ctrl.reset(&first).unwrap();
         // Warm-up cycle, then count.
         let tau = ctrl.step(&first).unwrap();
-        plant.integrate(&walker, &mut ws, &mut s, &tau, [0.0, 0.0]).unwrap();
+        plant
+            .integrate(&walker, &mut ws, &mut s, &tau, [0.0, 0.0])
+            .unwrap();
         let region = Region::new(GLOBAL);
         for _ in 0..2000 {
             let r = plant.read(&walker, &mut ws, &s);
             let tau = ctrl.step(&r).unwrap();
-            plant.integrate(&walker, &mut ws, &mut s, &tau, [0.0, 0.0]).unwrap();
+            plant
+                .integrate(&walker, &mut ws, &mut s, &tau, [0.0, 0.0])
+                .unwrap();
         }
         let c = region.change();
         assert_eq!(c.allocations, 0, "{c:?}");
