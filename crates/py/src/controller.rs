@@ -235,8 +235,15 @@ impl Plant {
         sensors_dict(py, &s)
     }
 
-    /// One 0.1 ms step with the torques `tau` (6, N·m); returns False once the robot fell.
-    fn step(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>) -> PyResult<bool> {
+    /// One 0.1 ms step with the torques `tau` (6, N·m) and an optional horizontal push
+    /// `(fx, fy)` on the trunk COM, N; returns False once the robot fell.
+    #[pyo3(signature = (tau, push = None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        tau: &Bound<'_, PyAny>,
+        push: Option<(f64, f64)>,
+    ) -> PyResult<bool> {
         if self.fell.is_some() {
             return Ok(false);
         }
@@ -257,7 +264,7 @@ impl Plant {
             &mut self.ws,
             &mut self.state,
             &tau,
-            [0.0, 0.0],
+            push.map_or([0.0, 0.0], |(fx, fy)| [fx, fy]),
         ) {
             Err(d) => {
                 self.fell = Some((d.t, d.describe()));

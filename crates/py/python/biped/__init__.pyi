@@ -140,8 +140,9 @@ class Plant:
         """Back to the start pose, t = 0."""
     def sensors(self) -> dict[str, Any]:
         """The sensors at the current state."""
-    def step(self, tau: _ArrayLike) -> bool:
-        """One 0.1 ms step with the torques; False once the robot fell."""
+    def step(self, tau: _ArrayLike, push: Optional[Tuple[float, float]] = None) -> bool:
+        """One 0.1 ms step with the torques (and a push (fx, fy) on the trunk COM, N);
+        False once the robot fell."""
     @property
     def t(self) -> float:
         """Simulated time, s."""
