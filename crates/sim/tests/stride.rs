@@ -1,5 +1,8 @@
 //! The stride planner (`biped_sim::stride`): its Jacobian against finite differences of the
-//! whole residual, the plan's consistency recomputed from its own splines, and bad input.
+//! whole residual, the plan's consistency recomputed from its own splines, bad input, and
+//! (issue 26, module `same_plan`) the full planner from the human start against the
+//! committed plan within stated tolerances, the plan's optimality conditions, the warm
+//! start.
 
 use biped_sim::balance::{GroundChoice, balanced_plant};
 use biped_sim::stride::{
@@ -101,8 +104,29 @@ fn sample_jacobian_matches_finite_differences_of_the_whole_residual() {
                 checked += 1;
             }
         }
+        // The force columns (differences that shift Q by −h J_GRFᵀ e_c instead of
+        // re-evaluating the dynamics) against differences of the whole residual in one force
+        // unknown, with the same 1 mN step (so a hinge straddled by one is by both).
+        for c in 0..NF {
+            let h = 1e-3;
+            let mut fp = f.clone();
+            let mut fm = f.clone();
+            fp[i * NF + c] += h;
+            fm[i * NF + c] -= h;
+            let rp = residuals(&p, &z, &fp);
+            let rm = residuals(&p, &z, &fm);
+            for row in 0..NR {
+                let fd = (rp[i * NR + row] - rm[i * NR + row]) / (2.0 * h);
+                let an = jf[row * NF + c];
+                assert!(
+                    (fd - an).abs() <= 1e-9 + 1e-9 * fd.abs(),
+                    "sample {i} row {row} force {c}: {an} vs {fd}"
+                );
+                checked += 1;
+            }
+        }
     }
-    assert!(checked > 0);
+    assert_eq!(checked, 3 * (4 + NF) * NR);
 }
 
 #[test]
@@ -329,3 +353,6 @@ fn the_plan_is_identical_on_one_and_two_threads() {
     // Bit-identical: every sample writes its own rows and every sum runs in sample order.
     assert_eq!(run(1), run(2));
 }
+
+#[path = "stride/same_plan.rs"]
+mod same_plan;

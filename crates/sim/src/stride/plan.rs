@@ -1,8 +1,8 @@
 //! The consistent stride as a reference: the nine coordinates of eq. 3.1 at N uniform phases
 //! of one stride (x as its deviation from v·t), each through a C² periodic spline, with the
 //! human stride time, speed and left-heel-strike phase, and the planned sphere forces at
-//! the nodes. Built by [`plan_stride`] (module [`crate::stride::solve`]); checked by
-//! [`StridePlan::check`], which recomputes the net trunk force
+//! the nodes. Built by [`crate::stride::plan_stride`] (module [`crate::stride::solve`]);
+//! checked by [`StridePlan::check`], which recomputes the net trunk force
 //! Q_0..2 = [D q̈ + C q̇ + G − J_GRFᵀ F]_0..2 (report eq. 3.26) from the plan's *own* splines
 //! (their derivatives differ from the solver's basis: a second evaluation, not the solver's).
 

@@ -33,6 +33,7 @@ use biped_dyn::{Model, NQ};
 use crate::error::SimError;
 use crate::pd::NJOINT;
 use crate::stride::basis::Basis;
+use crate::stride::bspline::LocalBasis;
 pub use crate::stride::sample::{SampleEval, SampleRows, StrideWeights, StrideWork, eval_sample};
 use crate::target::Target;
 
@@ -43,7 +44,7 @@ pub const NF: usize = 8;
 pub const NR: usize = 3 + 3 * NJOINT + 1 + 4 * 7;
 
 /// Kinematic inputs of a sample: q, q̇, q̈.
-const NK: usize = 3 * NQ;
+pub const NK: usize = 3 * NQ;
 
 /// The stride problem of a robot on a ground, tracking its scaled human reference.
 #[derive(Debug, Clone)]
@@ -54,8 +55,10 @@ pub struct StrideProblem<'a> {
     pub contact: &'a ContactModel,
     /// The human reference with the touch-height trunk path.
     pub target: &'a Target,
-    /// Correction basis.
+    /// Correction basis (node values).
     pub basis: Basis,
+    /// The same splines in local B-splines (the solver's banded form).
+    pub local: LocalBasis,
     /// Torque limit per joint, N·m.
     pub limit_nm: [f64; NJOINT],
     /// Scales and weights.
@@ -78,6 +81,7 @@ impl<'a> StrideProblem<'a> {
     ) -> Result<Self, SimError> {
         crate::pd::validate_torque_limits(&limit_nm)?;
         let basis = Basis::new(knots, samples)?;
+        let local = LocalBasis::new(knots, samples)?;
         let period_s = target.reference().stride_time_s();
         // The start is the periodic spline through the reference at the M samples (x as
         // its deviation from v t), so that with M a multiple of K the whole motion is the
@@ -131,6 +135,7 @@ impl<'a> StrideProblem<'a> {
             contact,
             target,
             basis,
+            local,
             limit_nm,
             weights: StrideWeights::default(),
             period_s,
@@ -196,6 +201,13 @@ impl<'a> StrideProblem<'a> {
         qd.copy_from_slice(&x[NQ..2 * NQ]);
         qdd.copy_from_slice(&x[2 * NQ..]);
         let e = eval_sample(self.model, self.contact, w, &q, &qd, &qdd, f);
+        self.residuals_of(i, &e, &q, f, r);
+        e
+    }
+
+    /// Residuals of sample `i` from its evaluation `e` (Q, gaps, slips), coordinates `q` and
+    /// forces `f`: the map after the dynamics.
+    pub fn residuals_of(&self, i: usize, e: &SampleEval, q: &[f64; NQ], f: &[f64], r: &mut [f64]) {
         let wt = &self.weights;
         let scale = [wt.base_force_n, wt.base_force_n, wt.base_moment_nm];
         for a in 0..3 {
@@ -224,7 +236,6 @@ impl<'a> StrideProblem<'a> {
             o[5] = fnn / wt.ridge_force_n;
             o[6] = ft / wt.ridge_force_n;
         }
-        e
     }
 
     /// The kinematics (q, q̇, q̈) of sample `i` as one array.
@@ -235,76 +246,6 @@ impl<'a> StrideProblem<'a> {
         x[NQ..2 * NQ].copy_from_slice(&qd);
         x[2 * NQ..].copy_from_slice(&qdd);
         x
-    }
-
-    /// Sample `i`'s residuals into `r` (length NR), the Jacobian rows with respect to the
-    /// motion unknowns into `jz` (NR × 9K, row-major) and to its own forces into `jf`
-    /// (NR × NF, row-major): central differences in q, q̇, q̈ and f, chained through the
-    /// basis (q̈ and f enter Q linearly, so those differences are exact to round-off).
-    pub fn sample_jacobian(
-        &self,
-        z: &[f64],
-        f: &[f64],
-        i: usize,
-        w: &mut StrideWork,
-        out: SampleRows<'_>,
-    ) {
-        let SampleRows { r, jz, jf } = out;
-        let x = self.kinematics_of(z, i);
-        self.sample_residuals(i, w, &x, f, r);
-        let mut rp = [0.0; NR];
-        let mut rm = [0.0; NR];
-        let mut a = [[0.0; NK]; NR];
-        for c in 0..NK {
-            let h = match c / NQ {
-                0 => 1e-7,
-                1 => 1e-6,
-                _ => 1e-4,
-            };
-            let mut xp = x;
-            let mut xm = x;
-            xp[c] += h;
-            xm[c] -= h;
-            self.sample_residuals(i, w, &xp, f, &mut rp);
-            self.sample_residuals(i, w, &xm, f, &mut rm);
-            for row in 0..NR {
-                a[row][c] = (rp[row] - rm[row]) / (2.0 * h);
-            }
-        }
-        let mut fp = [0.0; NF];
-        for c in 0..NF {
-            let h = 1e-3;
-            fp.copy_from_slice(f);
-            fp[c] += h;
-            self.sample_residuals(i, w, &x, &fp, &mut rp);
-            fp[c] -= 2.0 * h;
-            self.sample_residuals(i, w, &x, &fp, &mut rm);
-            for row in 0..NR {
-                jf[row * NF + c] = (rp[row] - rm[row]) / (2.0 * h);
-            }
-        }
-        let k = self.basis.knots;
-        let (bv, bd, bdd) = self.basis.row(i);
-        let inv = 1.0 / self.period_s;
-        let n = self.motion_unknowns();
-        for row in 0..NR {
-            let out = &mut jz[row * n..(row + 1) * n];
-            for c in 0..NQ {
-                let (a0, a1, a2) = (
-                    a[row][c],
-                    a[row][NQ + c] * inv,
-                    a[row][2 * NQ + c] * inv * inv,
-                );
-                let o = &mut out[c * k..(c + 1) * k];
-                if a0 == 0.0 && a1 == 0.0 && a2 == 0.0 {
-                    o.fill(0.0);
-                    continue;
-                }
-                for j in 0..k {
-                    o[j] = a0 * bv[j] + a1 * bd[j] + a2 * bdd[j];
-                }
-            }
-        }
     }
 
     /// A first guess of the sphere forces at sample `i` for motion `z`: the weight shared

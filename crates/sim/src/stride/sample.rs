@@ -75,7 +75,8 @@ impl Default for StrideWeights {
 /// Per-worker buffers.
 #[derive(Debug, Clone)]
 pub struct StrideWork {
-    data: Data,
+    /// The dynamics buffers; after an evaluation, its kinematics and D(q).
+    pub(crate) data: Data,
 }
 
 impl StrideWork {
@@ -87,8 +88,9 @@ impl StrideWork {
     }
 }
 
-/// Where [`StrideProblem::sample_jacobian`] writes one sample's rows: residuals (NR),
-/// Jacobian in the motion unknowns (NR × 9K, row-major), in its own forces (NR × NF).
+/// Where [`crate::stride::StrideProblem::sample_jacobian`] writes one sample's rows:
+/// residuals (NR), Jacobian in the motion unknowns (NR × 9K, row-major), in its own forces
+/// (NR × NF).
 #[derive(Debug)]
 pub struct SampleRows<'a> {
     /// Residuals.
