@@ -103,7 +103,7 @@ pub struct Args {
     /// Track this planned stride (a stride_plan.json) instead of the parameters' own.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub plan: Option<PathBuf>,
-    /// First plan the periodic stride closest to the human that the robot allows (≈ 1 min).
+    /// First plan the periodic stride closest to the human that the robot allows (1–3 s).
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub plan_stride: bool,
     /// A --params file's plan made for another robot is planned afresh (default: refused).

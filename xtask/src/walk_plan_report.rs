@@ -15,7 +15,7 @@ use crate::walk_plan::{read_plan, write_plan_files};
 pub const COMMITTED_PLAN: &str = "walk/stride_plan.json";
 
 /// `reproduce`: the dynamically consistent stride of the default robot. The full run plans
-/// it afresh (about a minute) and compares with the committed plan; `--quick` checks the
+/// it afresh (a few seconds) and compares with the committed plan; `--quick` checks the
 /// committed plan only.
 pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let robot = biped_model::Robot::default_robot()?;
@@ -111,15 +111,27 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         "penalties, not hard constraints: the residual violations are shown",
     );
     if !quick {
+        // The banded planner reaches the committed plan (made by the dense one) within 1e-6°
+        // per joint (crates/sim/tests/stride/same_plan.rs): compare within 0.1°.
+        let m = plan.node_count();
+        let mut worst: f64 = 0.0;
+        for i in 0..m {
+            let t = plan.period_s * i as f64 / m as f64;
+            let (a, _, _) = plan.joints(t);
+            let (b, _, _) = committed.joints(t);
+            for j in 0..6 {
+                worst = worst.max((a[j] - b[j]).abs().to_degrees());
+            }
+        }
         s.row(
-            "plan: planned afresh = fixtures/walk/stride_plan.json",
+            "plan: planned afresh vs fixtures/walk/stride_plan.json (largest joint difference)",
             "—",
-            if plan == committed {
-                "identical"
+            format!("{worst:.2e}°"),
+            if worst <= 0.1 {
+                "the same plan (within 0.1°); the solve is deterministic for any thread count"
             } else {
-                "differs"
+                "differs from the committed plan by more than 0.1°"
             },
-            "the solve is deterministic (samples in order, any thread count)",
         );
     }
     if let Some(sm) = &summary {

@@ -10,7 +10,7 @@
 //!
 //! **A parameter file's planned stride that does not fit the robot** (it would need a force
 //! on this robot's trunk, `plan_fits`): refused with what to do, unless the request says
-//! `replan` (then this robot's stride is planned afresh, about a minute) — the same rule for
+//! `replan` (then this robot's stride is planned afresh, a few seconds) — the same rule for
 //! every entry point. `plan` replaces the file's plan; `plan_stride` plans first.
 
 use std::path::Path;
@@ -252,7 +252,7 @@ pub fn build_walker(
                     format!(
                         "{source}: its planned stride was made for another robot: it would need \
                          {need} on this robot's trunk; plan this robot's stride first (`replan`: \
-                         the walk plans it, about a minute; with `tune` and an output folder the \
+                         the walk plans it, a few seconds; with `tune` and an output folder the \
                          CLI writes a set that tracks it)"
                     ),
                 ));
