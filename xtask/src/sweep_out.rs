@@ -1,99 +1,72 @@
-//! The files of a finished sweep (or merge), all from the rows sorted by index so that a
+//! The files of a finished sweep (or merge), all from the rows in index order so that a
 //! sharded run gives byte-identical files: `results.jsonl`, `results.csv`, `table.md` (sorted
 //! by the objective), `sensitivity.{md,csv,json}` (standardised regression coefficients),
-//! `pareto.{svg,png,json}` and `summary.json`. Timing lives apart, in `run.json`. And the
-//! `reproduce` section of the example sweep.
+//! `pareto.{svg,png,json}` and `summary.json`. Timing lives apart, in `run.json`.
+//!
+//! Streamed (issue 25): one pass over the rows, read back one at a time from the logs
+//! (`biped_scenario::sweep::RowSet`), writes `results.jsonl` and `results.csv` as it goes and
+//! feeds the digest (counts, the best rows `table.md` shows, the Pareto front, the figure's
+//! points) and a binary spill of the successful rows' numbers, which the sensitivity's
+//! passes replay. Nothing holds the rows: a shard's memory does not grow with them, except
+//! the figure's points (it draws every variant) and 24 bytes a row of where it lies.
+
+mod files;
+mod reproduce;
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use biped_scenario::sweep::table::{columns, objective, value_f64};
+use anyhow::Result;
+use biped_scenario::sweep::table::{columns, value_f64};
 use biped_scenario::sweep::{
-    Row, Sweep, csv_text, jsonl_text, pareto_front, sensitivity, sorted_by_objective,
+    Row, RowSet, Sweep, TableDigest, csv_header, csv_row, fell, md_value, row_line,
+    sensitivity_by_passes,
 };
 use serde_json::{Value, json};
 
-use crate::cli::{self, bad};
+use crate::cli;
 use crate::plot::{Figure, Panel, Series};
+
+pub use reproduce::reproduce;
+
+use files::{Spill, StreamFile};
 
 /// Largest number of rows shown in table.md (results.csv has them all).
 const MD_ROWS: usize = 100;
 
-fn fmt(v: Option<&Value>) -> String {
-    match v {
-        None | Some(Value::Null) => "—".into(),
-        Some(Value::String(s)) => s.replace('|', "\\|"),
-        Some(Value::Number(n)) => n
-            .as_f64()
-            .map_or_else(|| n.to_string(), |x| format!("{x:.4}")),
-        Some(x) => x.to_string(),
-    }
-}
-
-/// Writes every output file; returns a one-paragraph summary for the terminal.
-pub fn finish(sw: &Sweep, rows: &[Row], dir: &Path) -> Result<String> {
-    cli::write_text(&dir.join("results.jsonl"), &jsonl_text(rows))?;
-    cli::write_text(&dir.join("results.csv"), &csv_text(sw, rows))?;
+/// Writes every output file from the rows of `set`; returns a one-paragraph summary for the
+/// terminal.
+pub fn finish(sw: &Sweep, set: &RowSet, dir: &Path) -> Result<String> {
     let (pcols, mcols) = columns(sw);
-    let (obj, maximise) = objective(sw);
-    let sorted = sorted_by_objective(sw, rows);
-    let ok = rows.iter().filter(|r| r.status == "ok").count();
-    // table.md
-    let mut md = format!(
-        "# Sweep `{}`: {} variants, {ok} ok, {} failed\n\nSorted by `{obj}` ({}). Spec hash {}. All rows and columns: `results.csv`.\n\n",
-        sw.spec.name,
-        rows.len(),
-        rows.len() - ok,
-        if maximise {
-            "largest first"
-        } else {
-            "smallest first"
-        },
-        sw.hash
-    );
-    let shown: Vec<String> = std::iter::once(obj.clone())
-        .chain(
-            mcols
-                .iter()
-                .filter(|c| key_metric(c) && **c != obj)
-                .cloned(),
-        )
-        .collect();
-    let _ = write!(md, "| rank | id |");
-    for c in pcols.iter().chain(&shown) {
-        let _ = write!(md, " {c} |");
-    }
-    let _ = writeln!(md, " status |");
-    let _ = writeln!(md, "|{}", "---|".repeat(pcols.len() + shown.len() + 3));
-    for (k, r) in sorted.iter().take(MD_ROWS).enumerate() {
-        let _ = write!(md, "| {} | {} |", k + 1, r.id);
-        for c in &pcols {
-            let _ = write!(md, " {} |", fmt(r.params.get(c)));
+    let mut jsonl = StreamFile::create(&dir.join("results.jsonl"))?;
+    let mut csv = StreamFile::create(&dir.join("results.csv"))?;
+    csv.write(&csv_header(&pcols, &mcols))?;
+    let mut spill = Spill::create(&dir.join("sensitivity.json"), pcols.len() + mcols.len())?;
+    let mut digest = TableDigest::new(sw, MD_ROWS);
+    let mut values = Vec::with_capacity(pcols.len() + mcols.len());
+    set.for_each(|row| -> Result<()> {
+        jsonl.write(&row_line(&row))?;
+        csv.write(&csv_row(&pcols, &mcols, &row))?;
+        if row.status == "ok" {
+            values.clear();
+            values.extend(pcols.iter().chain(&mcols).map(|c| value_f64(&row, c)));
+            spill.push(&values)?;
         }
-        for c in &shown {
-            let _ = write!(md, " {} |", fmt(r.metrics.get(c).or(r.params.get(c))));
-        }
-        let status = match &r.error {
-            Some(e) => format!("failed: {}", e.replace('|', "\\|")),
-            None => "ok".into(),
-        };
-        let _ = writeln!(md, " {status} |");
-    }
-    if rows.len() > MD_ROWS {
-        let _ = writeln!(md, "\n({} more rows in results.csv)", rows.len() - MD_ROWS);
-    }
-    cli::write_text(&dir.join("table.md"), &md)?;
+        digest.push(&row);
+        Ok(())
+    })?;
+    // The logs are closed: the sorted results may now replace a log of the same name.
+    jsonl.commit()?;
+    csv.commit()?;
+    let (obj, maximise) = digest.objective();
+    let (obj, n, ok) = (obj.to_string(), digest.rows, digest.ok);
+    cli::write_text(
+        &dir.join("table.md"),
+        &table_md(sw, &digest, &pcols, &mcols),
+    )?;
     // sensitivity
-    let numeric: Vec<String> = mcols
-        .iter()
-        .filter(|c| {
-            rows.iter()
-                .any(|r| r.metrics.get(*c).is_some_and(Value::is_number))
-        })
-        .cloned()
-        .collect();
-    let sens = sensitivity(rows, &pcols, &numeric);
+    let sens = sensitivity_by_passes(pcols.len(), &mcols, |f| spill.replay(f))?;
+    drop(spill);
     let mut smd = String::from(
         "# Sensitivity: standardised regression coefficients\n\nSRC_k = b_k σ_k / σ_y of the least-squares fit y = b_0 + Σ b_k x_k over the successful variants (Saltelli et al. 2008, §1.2.5). With R² near 1, SRC² is the share of y's variance due to the parameter; with a low R² the response is not linear and the SRCs only rank. — : parameter constant or not numeric.\n\n| metric |",
     );
@@ -121,44 +94,117 @@ pub fn finish(sw: &Sweep, rows: &[Row], dir: &Path) -> Result<String> {
         &json!({"parameters": pcols, "metrics": sens}),
     )?;
     // Pareto
-    let (px, py, pc, xg, yg) = match &sw.spec.pareto {
-        Some(p) => (
-            p.x.clone(),
-            p.y.clone(),
-            p.colour.clone(),
-            p.x_goal == "max",
-            p.y_goal == "max",
-        ),
-        None => (pcols[0].clone(), obj.clone(), None, false, maximise),
-    };
-    let front = pareto_front(rows, &px, &py, xg, yg);
-    let front_ids: Vec<&str> = front.iter().map(|&i| rows[i].id.as_str()).collect();
+    let ax = digest.axes().clone();
+    let goal = |max: bool| if max { "max" } else { "min" };
+    let front = digest.front();
     cli::write_json(
         &dir.join("pareto.json"),
-        &json!({"x": px, "y": py, "x_goal": if xg {"max"} else {"min"}, "y_goal": if yg {"max"} else {"min"}, "colour": pc,
-                "front": front.iter().map(|&i| json!({"id": rows[i].id, "x": value_f64(&rows[i], &px), "y": value_f64(&rows[i], &py)})).collect::<Vec<_>>()}),
+        &json!({"x": ax.x, "y": ax.y, "x_goal": goal(ax.x_max), "y_goal": goal(ax.y_max), "colour": ax.colour,
+                "front": front.iter().map(|p| json!({"id": p.id, "x": p.x, "y": p.y})).collect::<Vec<_>>()}),
     )?;
-    pareto_figure(rows, &front, &px, &py, pc.as_deref(), &sw.spec.name, dir)?;
-    let best = sorted.first().filter(|r| r.status == "ok");
+    let mut series = vec![Series::dashed(
+        "Pareto front",
+        front.iter().map(|p| (p.x, p.y)).collect(),
+        8,
+    )];
+    for (k, (label, pts)) in digest.classes().into_iter().enumerate() {
+        series.push(Series::points(label, pts, k, 4));
+    }
+    Figure::grid(
+        vec![Panel {
+            title: format!("Sweep {}: {} against {}", sw.spec.name, ax.y, ax.x),
+            x_label: ax.x.clone(),
+            y_label: ax.y.clone(),
+            series,
+            ..Panel::default()
+        }],
+        1,
+    )
+    .save(dir, "pareto")?;
+    let best = digest.best();
     let summary = json!({
-        "name": sw.spec.name, "hash": sw.hash, "variants": rows.len(), "ok": ok, "failed": rows.len() - ok,
-        "objective": {"metric": obj, "goal": if maximise {"max"} else {"min"}, "best": best.map(|r| json!({"id": r.id, "value": value_f64(r, &obj), "params": r.params}))},
-        "pareto_front": front_ids,
+        "name": sw.spec.name, "hash": sw.hash, "variants": n, "ok": ok, "failed": n - ok,
+        "objective": {"metric": obj, "goal": goal(maximise), "best": best.map(|r| json!({"id": r.id, "value": value_f64(r, &obj), "params": r.params}))},
+        "pareto_front": front.iter().map(|p| p.id.as_str()).collect::<Vec<_>>(),
     });
     cli::write_json(&dir.join("summary.json"), &summary)?;
     Ok(format!(
-        "sweep {}: {} variants ({ok} ok, {} failed); best {obj} = {} ({}); Pareto front of {px} / {py}: {} variants; files in {}",
+        "sweep {}: {n} variants ({ok} ok, {} failed); best {obj} = {} ({}); Pareto front of {} / {}: {} variants; files in {}",
         sw.spec.name,
-        rows.len(),
-        rows.len() - ok,
-        best.map_or("—".into(), |r| fmt(r
-            .metrics
-            .get(&obj)
-            .or(r.params.get(&obj)))),
+        n - ok,
+        best.map_or("—".into(), |r| md_value(
+            r.metrics.get(&obj).or(r.params.get(&obj))
+        )),
         best.map_or("—", |r| r.id.as_str()),
+        ax.x,
+        ax.y,
         front.len(),
         dir.display()
     ))
+}
+
+/// `table.md`: the best rows by the objective, with the parameters and the key metrics.
+fn table_md(sw: &Sweep, d: &TableDigest, pcols: &[String], mcols: &[String]) -> String {
+    let (obj, maximise) = d.objective();
+    let (n, ok) = (d.rows, d.ok);
+    let mut md = format!(
+        "# Sweep `{}`: {n} variants, {ok} ok, {} failed\n\nSorted by `{obj}` ({}). Spec hash {}. All rows and columns: `results.csv`.\n\n",
+        sw.spec.name,
+        n - ok,
+        if maximise {
+            "largest first"
+        } else {
+            "smallest first"
+        },
+        sw.hash
+    );
+    if d.fell > 0 {
+        let _ = writeln!(
+            md,
+            "{} of the {ok} successful designs fell before the end of the walk (status `fell at T s`, `walk.completed = false`): ranked after those that walked, since a fall's walk metrics do not compare with a full walk's; their `walk.rms_*` columns in `results.csv` are the tracking up to the fall.\n",
+            d.fell
+        );
+    }
+    let shown: Vec<String> = std::iter::once(obj.to_string())
+        .chain(
+            mcols
+                .iter()
+                .filter(|c| key_metric(c) && c.as_str() != obj)
+                .cloned(),
+        )
+        .collect();
+    let _ = write!(md, "| rank | id |");
+    for c in pcols.iter().chain(&shown) {
+        let _ = write!(md, " {c} |");
+    }
+    let _ = writeln!(md, " status |");
+    let _ = writeln!(md, "|{}", "---|".repeat(pcols.len() + shown.len() + 3));
+    for (k, r) in d.top().iter().enumerate() {
+        let _ = write!(md, "| {} | {} |", k + 1, r.id);
+        for c in pcols {
+            let _ = write!(md, " {} |", md_value(r.params.get(c)));
+        }
+        for c in &shown {
+            let _ = write!(md, " {} |", md_value(r.metrics.get(c).or(r.params.get(c))));
+        }
+        let _ = writeln!(md, " {} |", status(r));
+    }
+    if n > MD_ROWS {
+        let _ = writeln!(md, "\n({} more rows in results.csv)", n - MD_ROWS);
+    }
+    md
+}
+
+/// The status cell: `ok`, `fell at T s` (a walk that did not complete), or `failed: …`.
+fn status(r: &Row) -> String {
+    match &r.error {
+        Some(e) => format!("failed: {}", e.replace('|', "\\|")),
+        None if fell(r) => match r.metrics.get("walk.stop_time_s").and_then(Value::as_f64) {
+            Some(t) => format!("fell at {t:.2} s"),
+            None => "fell".into(),
+        },
+        None => "ok".into(),
+    }
 }
 
 /// The metrics table.md shows beside the objective.
@@ -178,223 +224,78 @@ fn key_metric(c: &str) -> bool {
         || c == "sizing.peak_ankle_r_nm"
 }
 
-/// Colour classes of the points: booleans and names by value, numbers by quartile.
-fn classes(rows: &[Row], col: Option<&str>) -> Vec<(String, Vec<usize>)> {
-    let ok: Vec<usize> = (0..rows.len())
-        .filter(|&i| rows[i].status == "ok")
-        .collect();
-    let Some(col) = col else {
-        return vec![("variants".into(), ok)];
-    };
-    let get = |i: usize| {
-        rows[i]
-            .metrics
-            .get(col)
-            .or(rows[i].params.get(col))
-            .cloned()
-            .unwrap_or(Value::Null)
-    };
-    let nums: Vec<f64> = ok.iter().filter_map(|&i| get(i).as_f64()).collect();
-    if nums.len() == ok.len() && !nums.is_empty() {
-        let mut s = nums.clone();
-        s.sort_by(f64::total_cmp);
-        let q = |f: f64| s[((s.len() - 1) as f64 * f).round() as usize];
-        let edges = [q(0.0), q(0.25), q(0.5), q(0.75), q(1.0)];
-        let mut out: Vec<(String, Vec<usize>)> = (0..4)
-            .map(|k| {
-                (
-                    format!("{col} {:.4}…{:.4}", edges[k], edges[k + 1]),
-                    Vec::new(),
-                )
-            })
-            .collect();
-        for &i in &ok {
-            let x = get(i).as_f64().unwrap_or(edges[0]);
-            let k = (1..4).filter(|&k| x > edges[k]).count();
-            out[k].1.push(i);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(i: usize, status: &str, walked: Option<bool>, cot: f64) -> Row {
+        let mut m = serde_json::Map::new();
+        if let Some(w) = walked {
+            m.insert("walk.completed".into(), json!(w));
+            m.insert(
+                "walk.stop_time_s".into(),
+                if w { Value::Null } else { json!(0.7712) },
+            );
+            m.insert("walk.cost_of_transport".into(), json!(cot));
         }
-        out.retain(|c| !c.1.is_empty());
-        return out;
-    }
-    let mut out: Vec<(String, Vec<usize>)> = Vec::new();
-    for &i in &ok {
-        let label = format!("{col} = {}", fmt(Some(&get(i))));
-        match out.iter_mut().find(|c| c.0 == label) {
-            Some(c) => c.1.push(i),
-            None => out.push((label, vec![i])),
+        Row {
+            index: i,
+            id: format!("v{i:06}"),
+            status: status.into(),
+            error: (status == "failed")
+                .then(|| "robot: segments.trunk.mass_kg: must be > 0".into()),
+            params: [("segments.trunk.mass_kg".to_string(), json!(i as f64))]
+                .into_iter()
+                .collect(),
+            metrics: m,
         }
     }
-    out.truncate(8);
-    out
-}
 
-fn pareto_figure(
-    rows: &[Row],
-    front: &[usize],
-    x: &str,
-    y: &str,
-    colour: Option<&str>,
-    name: &str,
-    dir: &Path,
-) -> Result<()> {
-    let pt = |i: usize| Some((value_f64(&rows[i], x)?, value_f64(&rows[i], y)?));
-    // The front first (underneath), then the variants as points on top.
-    let mut series = vec![Series::dashed(
-        "Pareto front",
-        front.iter().filter_map(|&i| pt(i)).collect(),
-        8,
-    )];
-    series.extend(
-        classes(rows, colour)
-            .into_iter()
-            .enumerate()
-            .map(|(k, (label, idx))| {
-                Series::points(label, idx.into_iter().filter_map(pt).collect(), k, 4)
-            }),
-    );
-    Figure::grid(
-        vec![Panel {
-            title: format!("Sweep {name}: {y} against {x}"),
-            x_label: x.into(),
-            y_label: y.into(),
-            series,
-            ..Panel::default()
-        }],
-        1,
-    )
-    .save(dir, "pareto")?;
-    Ok(())
-}
-
-/// The `reproduce` section: the committed example sweep (`fixtures/sweeps/legs.json`,
-/// thigh × shank length, 5 × 5) through the same command, into `sweep/`.
-pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
-    let dir = rep.out.join("sweep");
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).with_context(|| format!("cannot clear {}", dir.display()))?;
-    }
-    let spec = cli::fixture("sweeps/legs.json");
-    let args = crate::sweep::Args {
-        cmd: None,
-        spec: Some(spec.clone()),
-        out: Some(dir.clone()),
-        shard: None,
-        resume: false,
-        max_variants: None,
-        list: false,
-    };
-    crate::sweep::run(&args)?;
-    let sw = Sweep::load(&spec).map_err(bad)?;
-    let rows = crate::sweep::read_log(&dir.join("results.jsonl"), false)?;
-    let f = |r: &Row, c: &str| biped_scenario::sweep::table::value_f64(r, c).unwrap_or(f64::NAN);
-    let base = rows.iter().min_by(|a, b| {
-        let d = |r: &Row| {
-            (f(r, "thigh_length_m") - sw.robot.thigh_length_m()).abs()
-                + (f(r, "shank_length_m") - sw.robot.shank_length_m()).abs()
-        };
-        d(a).total_cmp(&d(b))
-    });
-    let range = |c: &str| {
-        let v: Vec<f64> = rows
-            .iter()
-            .map(|r| f(r, c))
-            .filter(|x| x.is_finite())
+    #[test]
+    fn a_fallen_walk_is_marked_and_ranked_after_the_walks() -> Result<()> {
+        // A fall's cost of transport (0.0: it walked nowhere) would rank it first; the table
+        // says it fell and puts it after the designs that walked, before the failures.
+        let sw = Sweep::from_json_str(
+            r#"{"name": "f", "design": {"method": "grid"},
+                "parameters": [{"name": "/segments/trunk/mass_kg", "values": [30.0]}],
+                "analyses": {"walk": {"seconds": 1}}}"#,
+            "f.json",
+            Path::new("."),
+        )?;
+        let rows = [
+            row(0, "failed", None, 0.0),
+            row(1, "ok", Some(false), 0.0),
+            row(2, "ok", Some(true), 0.25),
+            row(3, "ok", Some(true), 0.2),
+        ];
+        let mut d = TableDigest::new(&sw, MD_ROWS);
+        rows.iter().for_each(|r| d.push(r));
+        let (pc, mc) = columns(&sw);
+        let md = table_md(&sw, &d, &pc, &mc);
+        let ranked: Vec<&str> = md
+            .lines()
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| rank"))
             .collect();
-        (
-            v.iter().copied().fold(f64::INFINITY, f64::min),
-            v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        )
-    };
-    let motors: std::collections::BTreeSet<String> = rows
-        .iter()
-        .filter_map(|r| {
-            r.metrics
-                .get("sizing.motor")
-                .and_then(Value::as_str)
-                .map(str::to_string)
-        })
-        .collect();
-    let sens: Value = serde_json::from_str(&biped_model::read_text(dir.join("sensitivity.json"))?)?;
-    let src = |m: &str| -> String {
-        sens["metrics"]
-            .as_array()
-            .and_then(|a| a.iter().find(|s| s["metric"] == m))
-            .map_or("—".into(), |s| {
-                format!(
-                    "thigh {:+.2}, shank {:+.2} (R² {:.2})",
-                    s["src"][0].as_f64().unwrap_or(f64::NAN),
-                    s["src"][1].as_f64().unwrap_or(f64::NAN),
-                    s["r2"].as_f64().unwrap_or(f64::NAN)
-                )
-            })
-    };
-    let s = rep.section("Design sweep: thigh × shank length (issue 13; not in the report)");
-    s.text(format!(
-        "`cargo xtask sweep --spec fixtures/sweeps/legs.json`: {} variants, thigh and shank each −20 … +20 % of the default robot's, masses fixed, COM and inertias following the length (docs/sweeps.md); per variant the workspace of the leg (30 000 samples, 20 mm voxels) and the sizing of the embedded gait. The report sizes one robot; this is what changes when the legs change. Tables: `sweep/table.md`, `sweep/results.csv`, `sweep/sensitivity.md`.",
-        rows.len()
-    ));
-    let (lo, hi) = range("sizing.peak_max_nm");
-    let (vlo, vhi) = range("workspace.volume_m3");
-    if let Some(b) = base {
-        s.row(
-            "variant nearest the default robot",
-            "—",
-            format!(
-                "{} (peak {:.1} N·m, volume {:.4} m³)",
-                b.id,
-                f(b, "sizing.peak_max_nm"),
-                f(b, "workspace.volume_m3")
-            ),
-            "same numbers as the sizing and workspace sections up to the 20 mm voxels",
+        assert_eq!(ranked.len(), 4, "{md}");
+        assert!(
+            ranked[0].starts_with("| 1 | v000003 |") && ranked[0].ends_with(" ok |"),
+            "{md}"
         );
+        assert!(ranked[1].starts_with("| 2 | v000002 |"), "{md}");
+        assert!(
+            ranked[2].starts_with("| 3 | v000001 |") && ranked[2].ends_with(" fell at 0.77 s |"),
+            "{md}"
+        );
+        assert!(
+            ranked[3].contains("failed: robot: segments.trunk.mass_kg"),
+            "{md}"
+        );
+        assert!(md.contains("1 of the 3 successful designs fell"), "{md}");
+        assert_eq!(d.best().map(|r| r.index), Some(3));
+        // Without a fall the table has no such note (the golden tables).
+        let mut d = TableDigest::new(&sw, MD_ROWS);
+        d.push(&rows[2]);
+        assert!(!table_md(&sw, &d, &pc, &mc).contains("fell"));
+        Ok(())
     }
-    s.row(
-        "largest joint torque over the grid",
-        "—",
-        format!("{lo:.1} … {hi:.1} N·m"),
-        {
-            let ankle = rows
-                .iter()
-                .filter(|r| {
-                    let m = f(r, "sizing.peak_max_nm");
-                    m == f(r, "sizing.peak_ankle_r_nm") || m == f(r, "sizing.peak_ankle_l_nm")
-                })
-                .count();
-            format!("at the ankle in {ankle} of {} variants", rows.len())
-        },
-    );
-    s.row(
-        "workspace volume over the grid",
-        "—",
-        format!("{vlo:.4} … {vhi:.4} m³"),
-        "voxel occupancy",
-    );
-    s.row(
-        "motors chosen",
-        "—",
-        motors.into_iter().collect::<Vec<_>>().join("; "),
-        "one type for all joints, report's rule",
-    );
-    s.row(
-        "sensitivity of the peak ankle torque",
-        "—",
-        src("sizing.peak_ankle_r_nm"),
-        "standardised regression coefficients",
-    );
-    s.row(
-        "sensitivity of the peak hip torque",
-        "—",
-        src("sizing.peak_hip_r_nm"),
-        "",
-    );
-    s.row(
-        "sensitivity of the peak knee torque",
-        "—",
-        src("sizing.peak_knee_r_nm"),
-        "",
-    );
-    s.figure("Sweep: peak ankle torque against leg length, coloured by workspace volume; the Pareto front (longest leg for the least ankle torque)", "sweep/pareto");
-    let summary: Value = serde_json::from_str(&biped_model::read_text(dir.join("summary.json"))?)?;
-    rep.summary("sweep", summary);
-    Ok(())
 }

@@ -7,7 +7,8 @@ use std::path::Path;
 use biped_scenario::ScenarioError;
 use biped_scenario::sweep::design::sobol;
 use biped_scenario::sweep::{
-    Row, Shard, Sweep, evaluate, merge_rows, parse_lines, row_line, variant_robot, variants,
+    Row, Shard, Sweep, evaluate, merge_rows, parse_lines, row_line, variant_count, variant_iter,
+    variant_robot, variants,
 };
 use serde_json::Value;
 
@@ -341,4 +342,33 @@ fn merge_needs_every_variant_once() {
         )
         .is_err()
     );
+}
+
+#[test]
+fn variants_one_at_a_time_equal_the_whole_list() -> Result<(), ScenarioError> {
+    // The run generates variants lazily (issue 25); the list, the count and the iterator
+    // must agree for every design.
+    let designs = [
+        LEGS.to_string(),
+        r#"{"name": "s", "design": {"method": "sobol", "count": 37, "seed": 4},
+            "parameters": [{"name": "thigh_length_m", "min": 0.3, "max": 0.35},
+                           {"name": "motor", "values": ["DM-J10010L-2EC (48 V)", "DM-J10010-2EC (48 V)"]}],
+            "analyses": {"sizing": {}}}"#
+            .to_string(),
+        r#"{"name": "l", "design": {"method": "lhs", "count": 23, "seed": 2},
+            "parameters": [{"name": "thigh_length_m", "min": 0.3, "max": 0.35},
+                           {"name": "/segments/trunk/mass_kg", "min": 30, "max": 40}],
+            "analyses": {"workspace": {"samples": 100}}}"#
+            .to_string(),
+    ];
+    for text in designs {
+        let sw = spec(&text)?;
+        let all = variants(&sw);
+        assert_eq!(variant_count(&sw), all.len());
+        assert_eq!(variant_iter(&sw).size_hint(), (all.len(), Some(all.len())));
+        let one_by_one: Vec<_> = variant_iter(&sw).collect();
+        assert_eq!(one_by_one, all, "{}", sw.spec.name);
+        assert!(all.iter().enumerate().all(|(i, v)| v.index == i));
+    }
+    Ok(())
 }

@@ -1,181 +1,108 @@
 //! What an engineer reads off a sweep:
 //!
 //! * the **Pareto front** of two minimised columns: the variants no other variant beats in
-//!   both (x_j ≤ x_i and y_j ≤ y_i, one strictly);
+//!   both (x_j ≤ x_i and y_j ≤ y_i, one strictly), kept as rows arrive ([`ParetoFront`]:
+//!   only the current non-dominated set is held — a point dominated now stays dominated,
+//!   since whatever dominates it is on the front or dominated by a point that is);
 //! * the **sensitivity** of each metric to each numeric parameter: standardised regression
 //!   coefficients SRC_k = b_k σ_k / σ_y of the least-squares fit y = b_0 + Σ b_k x_k over the
 //!   successful variants (Saltelli et al. 2008, *Global Sensitivity Analysis*, §1.2.5), with
 //!   the fit's R². For a near-linear response (R² close to 1), SRC_k² is the share of the
 //!   variance of y due to parameter k; a low R² says the response is not linear and the SRCs
-//!   are only a rough ranking.
-
-use serde::Serialize;
+//!   are only a rough ranking. Computed in passes over the rows (`sensitivity.rs`), so the
+//!   rows need not be held.
 
 use crate::sweep::eval::Row;
 use crate::sweep::table::value_f64;
 
+pub use crate::sweep::sensitivity::{Sensitivity, sensitivity, sensitivity_by_passes};
+
 /// Indices (into `rows`) of the Pareto-optimal successful rows for `x` and `y`, each
 /// minimised (or maximised with `x_max`, `y_max`), sorted by x.
 pub fn pareto_front(rows: &[Row], x: &str, y: &str, x_max: bool, y_max: bool) -> Vec<usize> {
-    let sx = if x_max { -1.0 } else { 1.0 };
-    let sy = if y_max { -1.0 } else { 1.0 };
-    let pts: Vec<(usize, f64, f64)> = rows
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.status == "ok")
-        .filter_map(|(i, r)| Some((i, sx * value_f64(r, x)?, sy * value_f64(r, y)?)))
-        .collect();
-    let mut front: Vec<(usize, f64, f64)> = pts
-        .iter()
-        .filter(|&&(_, xi, yi)| {
-            !pts.iter()
-                .any(|&(_, xj, yj)| xj <= xi && yj <= yi && (xj < xi || yj < yi))
-        })
-        .copied()
-        .collect();
-    front.sort_by(|a, b| {
-        a.1.total_cmp(&b.1)
-            .then(a.2.total_cmp(&b.2))
-            .then(a.0.cmp(&b.0))
-    });
-    front.into_iter().map(|p| p.0).collect()
+    let mut f = ParetoFront::new(x, y, x_max, y_max);
+    for (i, r) in rows.iter().enumerate() {
+        f.push_at(i, r);
+    }
+    f.points().into_iter().map(|p| p.at).collect()
 }
 
-/// Sensitivity of one metric.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Sensitivity {
-    /// The metric.
-    pub metric: String,
-    /// SRC per parameter (same order as the parameters given; `None` for a parameter that
-    /// is constant or not numeric).
-    pub src: Vec<Option<f64>>,
-    /// R² of the linear fit.
-    pub r2: f64,
-    /// Variants used.
-    pub n: usize,
+/// A point of the front.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontPoint {
+    /// Position of the row in the order the rows were given (for a table: its index order).
+    pub at: usize,
+    /// Variant id.
+    pub id: String,
+    /// x value as in the table.
+    pub x: f64,
+    /// y value as in the table.
+    pub y: f64,
 }
 
-/// SRCs of every metric against the numeric parameters (module header). Metrics that are
-/// constant or have fewer samples than parameters + 2 are left out.
-pub fn sensitivity(rows: &[Row], params: &[String], metrics: &[String]) -> Vec<Sensitivity> {
-    let ok: Vec<&Row> = rows.iter().filter(|r| r.status == "ok").collect();
-    let mut out = Vec::new();
-    for m in metrics {
-        let data: Vec<(Vec<Option<f64>>, f64)> = ok
+/// The Pareto front of rows given one at a time (module header): O(front) memory.
+#[derive(Debug, Clone)]
+pub struct ParetoFront {
+    x: String,
+    y: String,
+    sx: f64,
+    sy: f64,
+    /// (both coordinates minimised, the point).
+    front: Vec<(f64, f64, FrontPoint)>,
+    seen: usize,
+}
+
+impl ParetoFront {
+    /// An empty front of columns `x`, `y`.
+    pub fn new(x: &str, y: &str, x_max: bool, y_max: bool) -> Self {
+        ParetoFront {
+            x: x.into(),
+            y: y.into(),
+            sx: if x_max { -1.0 } else { 1.0 },
+            sy: if y_max { -1.0 } else { 1.0 },
+            front: Vec::new(),
+            seen: 0,
+        }
+    }
+
+    /// The next row (position: the count of rows pushed before).
+    pub fn push(&mut self, r: &Row) {
+        self.push_at(self.seen, r);
+    }
+
+    fn push_at(&mut self, at: usize, r: &Row) {
+        self.seen = at + 1;
+        if r.status != "ok" {
+            return;
+        }
+        let (Some(x), Some(y)) = (value_f64(r, &self.x), value_f64(r, &self.y)) else {
+            return;
+        };
+        let (xi, yi) = (self.sx * x, self.sy * y);
+        let dominates =
+            |xj: f64, yj: f64, xi: f64, yi: f64| xj <= xi && yj <= yi && (xj < xi || yj < yi);
+        if self
+            .front
             .iter()
-            .filter_map(|r| {
-                Some((
-                    params.iter().map(|p| value_f64(r, p)).collect(),
-                    value_f64(r, m)?,
-                ))
-            })
-            .collect();
-        // Columns usable: numeric in every row and not constant.
-        let usable: Vec<usize> = (0..params.len())
-            .filter(|&k| data.iter().all(|(x, _)| x[k].is_some()))
-            .filter(|&k| std_dev(data.iter().map(|(x, _)| x[k].unwrap_or(0.0))) > 0.0)
-            .collect();
-        let n = data.len();
-        if usable.is_empty() || n < usable.len() + 2 {
-            continue;
+            .any(|&(xj, yj, _)| dominates(xj, yj, xi, yi))
+        {
+            return;
         }
-        let sy = std_dev(data.iter().map(|d| d.1));
-        if sy.is_nan() || sy <= 0.0 {
-            continue;
-        }
-        let my = mean(data.iter().map(|d| d.1));
-        let stats: Vec<(f64, f64)> = usable
-            .iter()
-            .map(|&k| {
-                let col = data.iter().map(|(x, _)| x[k].unwrap_or(0.0));
-                (mean(col.clone()), std_dev(col))
-            })
-            .collect();
-        // Normal equations of the standardised fit z_y = Σ β_k z_k (no intercept needed).
-        let d = usable.len();
-        let mut a = vec![vec![0.0; d + 1]; d];
-        for (x, y) in &data {
-            let z: Vec<f64> = usable
-                .iter()
-                .zip(&stats)
-                .map(|(&k, (mu, s))| (x[k].unwrap_or(0.0) - mu) / s)
-                .collect();
-            let zy = (y - my) / sy;
-            for i in 0..d {
-                for j in 0..d {
-                    a[i][j] += z[i] * z[j];
-                }
-                a[i][d] += z[i] * zy;
-            }
-        }
-        let Some(beta) = solve(a) else { continue };
-        // R² = 1 − SS_res / SS_tot on the standardised scale.
-        let mut ss_res = 0.0;
-        for (x, y) in &data {
-            let zy = (y - my) / sy;
-            let fit: f64 = usable
-                .iter()
-                .zip(&stats)
-                .zip(&beta)
-                .map(|((&k, (mu, s)), b)| b * (x[k].unwrap_or(0.0) - mu) / s)
-                .sum();
-            ss_res += (zy - fit) * (zy - fit);
-        }
-        let r2 = 1.0 - ss_res / n as f64;
-        let mut src = vec![None; params.len()];
-        for (&k, b) in usable.iter().zip(&beta) {
-            src[k] = Some(*b);
-        }
-        out.push(Sensitivity {
-            metric: m.clone(),
-            src,
-            r2,
-            n,
+        self.front.retain(|&(xj, yj, _)| !dominates(xi, yi, xj, yj));
+        let id = r.id.clone();
+        self.front.push((xi, yi, FrontPoint { at, id, x, y }));
+    }
+
+    /// The front, sorted by x (then y, then position), as the goals order them.
+    pub fn points(&self) -> Vec<FrontPoint> {
+        let mut f = self.front.clone();
+        f.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.at.cmp(&b.2.at))
         });
+        f.into_iter().map(|p| p.2).collect()
     }
-    out
-}
-
-fn mean(v: impl Iterator<Item = f64> + Clone) -> f64 {
-    let n = v.clone().count().max(1) as f64;
-    v.sum::<f64>() / n
-}
-
-/// Population standard deviation.
-fn std_dev(v: impl Iterator<Item = f64> + Clone) -> f64 {
-    let m = mean(v.clone());
-    let n = v.clone().count().max(1) as f64;
-    (v.map(|x| (x - m) * (x - m)).sum::<f64>() / n).sqrt()
-}
-
-/// Gaussian elimination with partial pivoting on an augmented d × (d+1) matrix; `None` if
-/// singular (collinear parameters).
-fn solve(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
-    let d = a.len();
-    let scale = a
-        .iter()
-        .map(|r| r[..d].iter().fold(0.0f64, |m, x| m.max(x.abs())))
-        .fold(0.0, f64::max);
-    for c in 0..d {
-        let p = (c..d).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[p][c].abs() <= 1e-12 * scale.max(1e-300) {
-            return None;
-        }
-        a.swap(c, p);
-        for r in c + 1..d {
-            let f = a[r][c] / a[c][c];
-            let pivot = a[c].clone();
-            for (x, p) in a[r].iter_mut().zip(&pivot).skip(c) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut x = vec![0.0; d];
-    for c in (0..d).rev() {
-        let s: f64 = (c + 1..d).map(|k| a[c][k] * x[k]).sum();
-        x[c] = (a[c][d] - s) / a[c][c];
-    }
-    Some(x)
 }
 
 #[cfg(test)]

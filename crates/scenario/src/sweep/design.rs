@@ -75,32 +75,69 @@ fn directions(dim: usize) -> [u32; BITS] {
 /// The first `n` points of the `d`-dimensional Sobol sequence; `shift_seed`: a random digital
 /// shift (module header). `d` ≤ [`SOBOL_MAX_DIMS`] and `n` ≤ 2^32 (the caller checks).
 pub fn sobol(d: usize, n: usize, shift_seed: Option<u64>) -> Vec<Vec<f64>> {
-    let dirs: Vec<[u32; BITS]> = (0..d).map(directions).collect();
-    let shift: Vec<u32> = match shift_seed {
-        Some(seed) => {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            (0..d).map(|_| rng.next_u32()).collect()
+    SobolPoints::new(d, n, shift_seed).collect()
+}
+
+/// The points of [`sobol`] one at a time, from O(d) state (the Gray-code recurrence), so a
+/// sweep of 10⁶ variants never holds its design.
+#[derive(Debug, Clone)]
+pub struct SobolPoints {
+    dirs: Vec<[u32; BITS]>,
+    shift: Vec<u32>,
+    x: Vec<u32>,
+    next: usize,
+    n: usize,
+}
+
+impl SobolPoints {
+    /// The first `n` points in `d` dimensions, shifted by `shift_seed` (as [`sobol`]).
+    pub fn new(d: usize, n: usize, shift_seed: Option<u64>) -> Self {
+        let shift: Vec<u32> = match shift_seed {
+            Some(seed) => {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                (0..d).map(|_| rng.next_u32()).collect()
+            }
+            None => vec![0; d],
+        };
+        SobolPoints {
+            dirs: (0..d).map(directions).collect(),
+            shift,
+            x: vec![0; d],
+            next: 0,
+            n,
         }
-        None => vec![0; d],
-    };
-    let mut x = vec![0u32; d];
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
+    }
+}
+
+impl Iterator for SobolPoints {
+    type Item = Vec<f64>;
+
+    fn next(&mut self) -> Option<Vec<f64>> {
+        let i = self.next;
+        if i >= self.n {
+            return None;
+        }
         if i > 0 {
             // Gray code: flip the direction of the lowest zero bit of i − 1.
             let c = (!(i - 1)).trailing_zeros() as usize;
-            for (xj, dj) in x.iter_mut().zip(&dirs) {
+            for (xj, dj) in self.x.iter_mut().zip(&self.dirs) {
                 *xj ^= dj[c.min(BITS - 1)];
             }
         }
-        out.push(
-            x.iter()
-                .zip(&shift)
+        self.next += 1;
+        Some(
+            self.x
+                .iter()
+                .zip(&self.shift)
                 .map(|(&xj, &sj)| f64::from(xj ^ sj) / 4_294_967_296.0)
                 .collect(),
-        );
+        )
     }
-    out
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.n.saturating_sub(self.next);
+        (left, Some(left))
+    }
 }
 
 /// `n` Latin hypercube points in `d` dimensions from `seed` (module header).
@@ -136,20 +173,24 @@ fn bounded(rng: &mut ChaCha8Rng, n: u64) -> u64 {
 /// Index tuples of the full grid with `levels[k]` levels per dimension, the first varying
 /// slowest; `None` if the count overflows `usize`.
 pub fn grid(levels: &[usize]) -> Option<Vec<Vec<usize>>> {
-    let n = levels
-        .iter()
-        .try_fold(1usize, |acc, &l| acc.checked_mul(l))?;
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut rest = i;
-        let mut idx = vec![0; levels.len()];
-        for (k, &l) in levels.iter().enumerate().rev() {
-            idx[k] = rest % l;
-            rest /= l;
-        }
-        out.push(idx);
+    let n = grid_count(levels)?;
+    Some((0..n).map(|i| grid_point(levels, i)).collect())
+}
+
+/// Number of points of the full grid; `None` if it overflows `usize`.
+pub fn grid_count(levels: &[usize]) -> Option<usize> {
+    levels.iter().try_fold(1usize, |acc, &l| acc.checked_mul(l))
+}
+
+/// Index tuple of grid point `i` (the first dimension slowest), without the others.
+pub fn grid_point(levels: &[usize], i: usize) -> Vec<usize> {
+    let mut rest = i;
+    let mut idx = vec![0; levels.len()];
+    for (k, &l) in levels.iter().enumerate().rev() {
+        idx[k] = rest % l.max(1);
+        rest /= l.max(1);
     }
-    Some(out)
+    idx
 }
 
 #[cfg(test)]
@@ -182,6 +223,18 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn sobol_points_one_at_a_time_equal_the_list() {
+        let all = sobol(5, 300, Some(11));
+        let mut it = SobolPoints::new(5, 300, Some(11));
+        assert_eq!(it.size_hint(), (300, Some(300)));
+        let first: Vec<Vec<f64>> = it.by_ref().take(7).collect();
+        assert_eq!(first, all[..7].to_vec());
+        assert_eq!(it.collect::<Vec<_>>(), all[7..].to_vec());
+        assert_eq!(grid_point(&[3, 4, 5], 59), vec![2, 3, 4]);
+        assert_eq!(grid_point(&[3, 4, 5], 26), vec![1, 1, 1]);
     }
 
     #[test]

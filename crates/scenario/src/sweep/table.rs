@@ -5,13 +5,12 @@
 //! rows sorted by index, so the final table of a sharded run is byte-identical to the
 //! unsharded one whatever the shard count, thread count or finishing order.
 
-use std::collections::BTreeMap;
-
 use serde_json::{Value, json};
 
 use crate::error::ScenarioError;
 use crate::sweep::eval::{Row, metric_columns};
 use crate::sweep::spec::{Param, Sweep, SweepSpec};
+use crate::sweep::stream::{order_checked, scan_log};
 use crate::sweep::variant::Shard;
 
 /// One JSON line (with its newline) of a row.
@@ -33,34 +32,15 @@ pub fn through_text(row: &Row) -> Result<Row, ScenarioError> {
 }
 
 /// The complete rows of a `results.jsonl` text and the byte length of its complete prefix
-/// (a torn last line is not counted; the caller truncates the file to that length).
+/// (a torn last line is not counted; the caller truncates the file to that length). The
+/// streaming form, for logs too large to hold: [`crate::sweep::stream::scan_log`].
 pub fn parse_lines(text: &str, path: &str) -> Result<(Vec<Row>, usize), ScenarioError> {
     let mut rows = Vec::new();
-    let mut good = 0;
-    let mut rest = text;
-    let mut line_no = 0;
-    while let Some(nl) = rest.find('\n') {
-        line_no += 1;
-        let line = &rest[..nl];
-        match serde_json::from_str::<Row>(line) {
-            Ok(r) => rows.push(r),
-            Err(e) => {
-                // Only the last line may be torn; a bad line in the middle is a broken file.
-                if rest[nl + 1..].trim().is_empty() {
-                    return Ok((rows, good));
-                }
-                return Err(ScenarioError::Results {
-                    path: path.into(),
-                    message: format!(
-                        "line {line_no}: not a result row ({e}); the file was edited or mixes sweeps"
-                    ),
-                });
-            }
-        }
-        good += nl + 1;
-        rest = &rest[nl + 1..];
-    }
-    Ok((rows, good))
+    let good = scan_log(text.as_bytes(), path, |r, _, _| {
+        rows.push(r);
+        Ok(())
+    })?;
+    Ok((rows, good as usize))
 }
 
 /// The manifest (`sweep.json`) of a run or shard.
@@ -77,44 +57,16 @@ pub fn manifest(sw: &Sweep, shard: Shard, total: usize) -> Value {
 }
 
 /// Joins rows of shards: checks that each belongs to `sw` and that every variant of the
-/// design appears exactly once; returns them sorted by index.
+/// design appears exactly once; returns them sorted by index. (The CLI applies the same
+/// rules to the logs without holding them: [`crate::sweep::stream::RowSet`].)
 pub fn merge_rows(total: usize, parts: Vec<(String, Vec<Row>)>) -> Result<Vec<Row>, ScenarioError> {
-    let mut by_index: BTreeMap<usize, Row> = BTreeMap::new();
-    for (path, rows) in parts {
-        for r in rows {
-            if r.index >= total {
-                return Err(ScenarioError::Results {
-                    path,
-                    message: format!(
-                        "variant {} is outside this sweep's {total} variants",
-                        r.index
-                    ),
-                });
-            }
-            if let Some(old) = by_index.insert(r.index, r)
-                && by_index.get(&old.index) != Some(&old)
-            {
-                return Err(ScenarioError::Results {
-                    path,
-                    message: format!("variant {} appears twice with different results", old.index),
-                });
-            }
-        }
-    }
-    if by_index.len() != total {
-        let missing: Vec<usize> = (0..total)
-            .filter(|i| !by_index.contains_key(i))
-            .take(10)
-            .collect();
-        return Err(ScenarioError::Results {
-            path: "merge".into(),
-            message: format!(
-                "{} of {total} variants have no result (first: {missing:?}); run or --resume the shards that hold them",
-                total - by_index.len()
-            ),
-        });
-    }
-    Ok(by_index.into_values().collect())
+    let names: Vec<String> = parts.iter().map(|(p, _)| p.clone()).collect();
+    let items = parts
+        .into_iter()
+        .enumerate()
+        .flat_map(|(s, (_, rows))| rows.into_iter().map(move |r| (r.index, s, r)))
+        .collect();
+    order_checked(items, Some(total), &names, |a, b| Ok(a == b))
 }
 
 /// The final `results.jsonl` text (sorted rows).
@@ -150,31 +102,57 @@ pub fn columns(sw: &Sweep) -> (Vec<String>, Vec<String>) {
 /// `results.csv` text.
 pub fn csv_text(sw: &Sweep, rows: &[Row]) -> String {
     let (pc, mc) = columns(sw);
+    let mut out = csv_header(&pc, &mc);
+    for r in rows {
+        out.push_str(&csv_row(&pc, &mc, r));
+    }
+    out
+}
+
+/// The header line of `results.csv` (with its newline) for these parameter and metric
+/// columns ([`columns`]).
+pub fn csv_header(pc: &[String], mc: &[String]) -> String {
     let mut out = String::from("index,id,status,error");
-    for c in pc.iter().chain(&mc) {
+    for c in pc.iter().chain(mc) {
         out.push(',');
         out.push_str(&csv_quote(c));
     }
     out.push('\n');
-    for r in rows {
-        out.push_str(&format!(
-            "{},{},{},{}",
-            r.index,
-            r.id,
-            r.status,
-            r.error.as_deref().map(csv_quote).unwrap_or_default()
-        ));
-        for c in &pc {
-            out.push(',');
-            out.push_str(&cell(r.params.get(c)));
-        }
-        for c in &mc {
-            out.push(',');
-            out.push_str(&cell(r.metrics.get(c)));
-        }
-        out.push('\n');
-    }
     out
+}
+
+/// One line of `results.csv` (with its newline).
+pub fn csv_row(pc: &[String], mc: &[String], r: &Row) -> String {
+    let mut out = format!(
+        "{},{},{},{}",
+        r.index,
+        r.id,
+        r.status,
+        r.error.as_deref().map(csv_quote).unwrap_or_default()
+    );
+    for c in pc {
+        out.push(',');
+        out.push_str(&cell(r.params.get(c)));
+    }
+    for c in mc {
+        out.push(',');
+        out.push_str(&cell(r.metrics.get(c)));
+    }
+    out.push('\n');
+    out
+}
+
+/// A value as a cell of `table.md` (and a label of the Pareto figure): numbers to four
+/// decimals, `—` for none, `|` escaped.
+pub fn md_value(v: Option<&Value>) -> String {
+    match v {
+        None | Some(Value::Null) => "—".into(),
+        Some(Value::String(s)) => s.replace('|', "\\|"),
+        Some(Value::Number(n)) => n
+            .as_f64()
+            .map_or_else(|| n.to_string(), |x| format!("{x:.4}")),
+        Some(x) => x.to_string(),
+    }
 }
 
 /// The value of a column (parameter or metric) of a row, as a number if it is one.
@@ -200,25 +178,83 @@ pub fn objective(sw: &Sweep) -> (String, bool) {
     }
 }
 
-/// Rows sorted by the objective (best first; failed rows and missing values last, then by
-/// index, so the order is total and reproducible).
+/// Whether a successful row's walk fell (`walk.completed = false`): a result, not a
+/// failure, but its walk metrics (tracking up to the fall, cost of transport of a short
+/// walk) do not compare with a full walk's.
+pub fn fell(r: &Row) -> bool {
+    r.status == "ok" && r.metrics.get("walk.completed") == Some(&Value::Bool(false))
+}
+
+/// The order of the sorted table: successful rows with an objective value by it (best
+/// first), those whose walk fell after those that walked, failed rows and missing values
+/// last, ties by index — a total order, reproducible for any shard count.
+pub fn objective_order(a: &Row, b: &Row, col: &str, max: bool) -> std::cmp::Ordering {
+    let key = |r: &Row| {
+        value_f64(r, col)
+            .filter(|_| r.status == "ok")
+            .map(|v| (fell(r), v))
+    };
+    match (key(a), key(b)) {
+        (Some((fa, x)), Some((fb, y))) => {
+            let o = x.total_cmp(&y);
+            fa.cmp(&fb)
+                .then(if max { o.reverse() } else { o })
+                .then(a.index.cmp(&b.index))
+        }
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => a.index.cmp(&b.index),
+    }
+}
+
+/// Rows sorted by the objective ([`objective_order`]).
 pub fn sorted_by_objective<'a>(sw: &Sweep, rows: &'a [Row]) -> Vec<&'a Row> {
     let (col, max) = objective(sw);
     let mut v: Vec<&Row> = rows.iter().collect();
-    v.sort_by(|a, b| {
-        let ka = value_f64(a, &col).filter(|_| a.status == "ok");
-        let kb = value_f64(b, &col).filter(|_| b.status == "ok");
-        match (ka, kb) {
-            (Some(x), Some(y)) => {
-                let o = x.total_cmp(&y);
-                (if max { o.reverse() } else { o }).then(a.index.cmp(&b.index))
-            }
-            (Some(_), None) => std::cmp::Ordering::Less,
-            (None, Some(_)) => std::cmp::Ordering::Greater,
-            (None, None) => a.index.cmp(&b.index),
-        }
-    });
+    v.sort_by(|a, b| objective_order(a, b, &col, max));
     v
+}
+
+/// The axes of the Pareto front and figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParetoAxes {
+    /// x column.
+    pub x: String,
+    /// y column.
+    pub y: String,
+    /// Colour column of the figure.
+    pub colour: Option<String>,
+    /// x maximised (else minimised).
+    pub x_max: bool,
+    /// y maximised.
+    pub y_max: bool,
+}
+
+/// The spec's Pareto axes, or the first parameter against the objective.
+pub fn pareto_axes(sw: &Sweep) -> ParetoAxes {
+    match &sw.spec.pareto {
+        Some(p) => ParetoAxes {
+            x: p.x.clone(),
+            y: p.y.clone(),
+            colour: p.colour.clone(),
+            x_max: p.x_goal == "max",
+            y_max: p.y_goal == "max",
+        },
+        None => {
+            let (y, y_max) = objective(sw);
+            ParetoAxes {
+                x: sw
+                    .params
+                    .first()
+                    .map(|p| p.column.clone())
+                    .unwrap_or_default(),
+                y,
+                colour: None,
+                x_max: false,
+                y_max,
+            }
+        }
+    }
 }
 
 /// The objective and Pareto columns exist and their goals are `min` or `max`.

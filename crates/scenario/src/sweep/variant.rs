@@ -15,8 +15,8 @@ use serde_json::Value;
 use crate::error::ScenarioError;
 use crate::json_num as number;
 use crate::sizing::SizingRequest;
-use crate::sweep::design::{grid, latin_hypercube, sobol};
-use crate::sweep::spec::{DesignSpec, Domain, Sweep, Target};
+use crate::sweep::design::{SobolPoints, grid_count, grid_point, latin_hypercube};
+use crate::sweep::spec::{DesignSpec, Domain, Param, Sweep, Target};
 
 /// One variant: its index in the design and one value per parameter.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,40 +96,87 @@ fn at_unit(d: &Domain, u: f64) -> Value {
 
 /// Every variant of the sweep, in index order.
 pub fn variants(sw: &Sweep) -> Vec<Variant> {
-    let d = sw.params.len();
+    variant_iter(sw).collect()
+}
+
+/// Number of variants of the sweep (what [`variants`] would return, without building them).
+pub fn variant_count(sw: &Sweep) -> usize {
     match &sw.spec.design {
-        DesignSpec::Grid => {
-            let levels: Vec<usize> = sw.params.iter().map(|p| p.domain.levels()).collect();
-            grid(&levels)
-                .unwrap_or_default()
-                .into_iter()
-                .enumerate()
-                .map(|(index, idx)| Variant {
-                    index,
-                    values: idx
-                        .iter()
-                        .zip(&sw.params)
-                        .map(|(&k, p)| level(&p.domain, k))
-                        .collect(),
-                })
-                .collect()
-        }
-        DesignSpec::Sobol { count, seed } => units(sobol(d, *count, Some(*seed)), sw),
-        DesignSpec::Lhs { count, seed } => units(latin_hypercube(d, *count, *seed), sw),
+        DesignSpec::Grid => grid_count(&levels(sw)).unwrap_or(0),
+        DesignSpec::Sobol { count, .. } | DesignSpec::Lhs { count, .. } => *count,
     }
 }
 
-fn units(pts: Vec<Vec<f64>>, sw: &Sweep) -> Vec<Variant> {
-    pts.into_iter()
-        .enumerate()
-        .map(|(index, u)| Variant {
-            index,
-            values: u
+fn levels(sw: &Sweep) -> Vec<usize> {
+    sw.params.iter().map(|p| p.domain.levels()).collect()
+}
+
+/// The variants one at a time, in index order: a grid point from its index, a Sobol point
+/// from the Gray-code state; only a Latin hypercube is drawn whole (its strata are
+/// permutations), as n × d numbers. A shard of 10⁶ variants holds no list of them.
+pub struct Variants<'a> {
+    sw: &'a Sweep,
+    points: Points,
+    next: usize,
+    count: usize,
+}
+
+enum Points {
+    Grid(Vec<usize>),
+    Sobol(SobolPoints),
+    Lhs(Vec<Vec<f64>>),
+}
+
+/// The variants of `sw` as an iterator ([`Variants`]).
+pub fn variant_iter(sw: &Sweep) -> Variants<'_> {
+    let d = sw.params.len();
+    let points = match &sw.spec.design {
+        DesignSpec::Grid => Points::Grid(levels(sw)),
+        DesignSpec::Sobol { count, seed } => {
+            Points::Sobol(SobolPoints::new(d, *count, Some(*seed)))
+        }
+        DesignSpec::Lhs { count, seed } => Points::Lhs(latin_hypercube(d, *count, *seed)),
+    };
+    Variants {
+        sw,
+        points,
+        next: 0,
+        count: variant_count(sw),
+    }
+}
+
+impl Iterator for Variants<'_> {
+    type Item = Variant;
+
+    fn next(&mut self) -> Option<Variant> {
+        let index = self.next;
+        if index >= self.count {
+            return None;
+        }
+        self.next += 1;
+        let params = &self.sw.params;
+        let values = match &mut self.points {
+            Points::Grid(levels) => grid_point(levels, index)
                 .iter()
-                .zip(&sw.params)
-                .map(|(&x, p)| at_unit(&p.domain, x))
+                .zip(params)
+                .map(|(&k, p)| level(&p.domain, k))
                 .collect(),
-        })
+            Points::Sobol(s) => units(&s.next()?, params),
+            Points::Lhs(all) => units(all.get(index)?, params),
+        };
+        Some(Variant { index, values })
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.count.saturating_sub(self.next);
+        (left, Some(left))
+    }
+}
+
+fn units(u: &[f64], params: &[Param]) -> Vec<Value> {
+    u.iter()
+        .zip(params)
+        .map(|(&x, p)| at_unit(&p.domain, x))
         .collect()
 }
 
