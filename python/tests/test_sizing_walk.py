@@ -123,3 +123,21 @@ def test_a_bad_tuned_set_is_a_value_error(tmp_path):
         biped.walk(mode="balanced", seconds=1.0, params=str(bad))
     with pytest.raises(ValueError, match="balanced"):
         biped.walk(mode="report", seconds=1.0, params=str(bad))
+
+
+def test_the_torque_rate_bound_and_step_timing_walk_as_the_cli(cli):
+    # Issue 22's torque-rate bound and step timing as keywords: the CLI's walk to the last
+    # digit, the settings echoed, every 1 ms torque change within 20 N.m (to round-off).
+    out = cli("walk", "--seconds", "2", "--torque-rate-nm-per-ms", "20",
+              "--step-timing", "8:2:0.1", "--json")
+    s = biped.walk(seconds=2.0, torque_rate_nm_per_ms=20.0,
+                   step_timing={"gain_per_m": 8.0, "max_rate": 2.0, "deadband_m": 0.1}).summary
+    assert s["torque_rate_nm_per_ms"] == out["torque_rate_nm_per_ms"] == 20.0
+    assert s["step_timing"] == out["step_timing"]
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12)
+    for j, v in s["torque_change_max_nm_per_ms"].items():
+        assert v <= 20.0 + 1e-9, j
+    with pytest.raises(ValueError, match="step_timing"):
+        biped.walk(seconds=1.0, step_timing={"gain_per_m": 8.0, "max_rate": 9.0, "deadband_m": 0.1})
+    with pytest.raises(ValueError, match="torque_rate_nm_per_ms"):
+        biped.walk(seconds=1.0, torque_rate_nm_per_ms=-1.0)

@@ -30,6 +30,7 @@ mod walk_balanced_report;
 mod walk_figures;
 mod walk_plan;
 mod walk_plan_report;
+mod walk_recipe;
 mod workspace;
 
 use std::process::ExitCode;

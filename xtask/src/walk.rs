@@ -59,6 +59,9 @@ fn read_request(path: &Path) -> Result<WalkRequest> {
 /// Runs `cargo xtask walk`: the request of the flags (or of `--request FILE`), validated
 /// with errors naming the flag (or the file's field), printed (`--print-request`) or run.
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(recipe) = &args.recipe {
+        return crate::walk_recipe::run(args, recipe);
+    }
     let (req, file) = match &args.request {
         Some(path) => {
             let given = args.walk_flags_given();

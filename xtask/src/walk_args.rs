@@ -38,6 +38,10 @@ pub struct Args {
     /// Run the walk request in this JSON file (as --print-request writes) instead of flags.
     #[arg(long)]
     pub request: Option<PathBuf>,
+    /// With --tune: replay this tuning recipe (fixtures/walk/recipes/*.json) stage by stage
+    /// into --out, from its start to its product, and compare with the file it reproduces.
+    #[arg(long)]
+    pub recipe: Option<PathBuf>,
     /// Print the walk request the flags build (JSON, schema_version 1) and exit.
     #[arg(long)]
     pub print_request: bool,
@@ -127,6 +131,15 @@ pub struct Args {
     /// Whole-body QP: bound each torque's change to this many N·m per millisecond.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub qp_torque_rate: Option<f64>,
+    /// Bound each torque's change to this many N·m per millisecond, in computed torque and
+    /// (unless --qp-torque-rate) the whole-body QP [default: the --params file's]
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub torque_rate_nm_per_ms: Option<f64>,
+    /// Step-timing adaptation: `GAIN_PER_M[:MAX_RATE[:DEADBAND_M]]` (the clock runs at
+    /// 1 + GAIN·max(|DCM error| − DEADBAND, 0), at most MAX_RATE, over the swing; defaults 2, 0.1)
+    /// [default: the --params file's, else none]
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub step_timing: Option<String>,
     /// Fade the reshaping of these joint kinds over the swing: `hip,knee,ankle` (any) or `none`.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub shape_swing_fade: Option<String>,
@@ -197,6 +210,31 @@ fn parse_swing_fade(list: &str) -> Result<SwingFade> {
         }
     }
     Ok(f)
+}
+
+/// `--step-timing GAIN_PER_M[:MAX_RATE[:DEADBAND_M]]`.
+fn parse_step_timing(text: &str) -> Result<biped_sim::balance::params::StepTiming> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let num = |i: usize, default: f64| -> Result<f64> {
+        match parts.get(i) {
+            None => Ok(default),
+            Some(s) => s.parse::<f64>().map_err(|_| {
+                bad(format!(
+                    "--step-timing {text:?}: {s:?} is not a number; expected GAIN_PER_M[:MAX_RATE[:DEADBAND_M]], e.g. 8:2:0.1"
+                ))
+            }),
+        }
+    };
+    if parts.len() > 3 || parts[0].is_empty() {
+        return Err(bad(format!(
+            "--step-timing {text:?}: expected GAIN_PER_M[:MAX_RATE[:DEADBAND_M]], e.g. 8:2:0.1"
+        )));
+    }
+    Ok(biped_sim::balance::params::StepTiming {
+        gain_per_m: num(0, 0.0)?,
+        max_rate: num(1, 2.0)?,
+        deadband_m: num(2, 0.1)?,
+    })
 }
 
 /// `--tune-weights name=value,…`.
@@ -303,6 +341,12 @@ impl Args {
             planned_force_share: self.planned_force_share,
             whole_body_qp: self.whole_body_qp,
             qp_torque_rate: self.qp_torque_rate,
+            torque_rate_nm_per_ms: self.torque_rate_nm_per_ms,
+            step_timing: self
+                .step_timing
+                .as_deref()
+                .map(parse_step_timing)
+                .transpose()?,
             shape_swing_fade: self
                 .shape_swing_fade
                 .as_deref()

@@ -125,18 +125,8 @@ fn robustness(req: &WalkRequest, file: Option<&Path>) -> Result<Value> {
 
 /// The tuned-parameter file of a walk that tuned (`--tune --out DIR`).
 fn tuned_file(b: &FreeWalk, req: &WalkRequest) -> TunedFile {
-    let w = &b.built.walker;
-    TunedFile {
-        robot: b.built.robot.name.clone(),
-        ground: req.ground.clone().unwrap_or_else(|| "rubber".into()),
-        obtained: b.built.params_source.clone(),
-        params: w.params,
-        plan: w.plan().map(|_| "stride_plan.json".to_string()),
-        planned_force_share: w.settings.planned_force_share,
-        whole_body_qp: w.settings.whole_body_qp,
-        shape_swing_fade: w.settings.shape_swing_fade,
-        torque_limit_nm: Some(w.settings.torque_limit_nm),
-    }
+    let ground = req.ground.clone().unwrap_or_else(|| "rubber".into());
+    biped_scenario::walk::recipe::tuned_file_of(&b.built, &ground, None)
 }
 
 /// `cargo xtask walk` in mode balanced, for a validated request.

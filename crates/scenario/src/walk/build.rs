@@ -206,6 +206,8 @@ pub fn build_walker(
             let f = read_tuned(p).map_err(|e| spec("params", e.to_string()))?;
             wbc = f.whole_body_qp;
             settings.shape_swing_fade = f.shape_swing_fade;
+            settings.torque_rate_nm_per_ms = f.torque_rate_nm_per_ms;
+            settings.step_timing = f.step_timing;
             if let (None, None, Some(l)) = (
                 &req.torque_limit_nm,
                 &robot.torque_limits_nm,
@@ -245,11 +247,17 @@ pub fn build_walker(
             }
         }
     }
+    if let Some(r) = req.torque_rate_nm_per_ms {
+        settings.torque_rate_nm_per_ms = Some(r);
+    }
     settings.whole_body_qp = wbc;
     if let Some(f) = req.shape_swing_fade {
         settings.shape_swing_fade = f;
     }
     settings.joint_stops = req.joint_stops;
+    if req.step_timing.is_some() {
+        settings.step_timing = req.step_timing;
+    }
     settings
         .validate()
         .map_err(|e| spec("params", e.to_string()))?;
@@ -333,6 +341,7 @@ pub fn tune_config(req: &WalkRequest, start: biped_sim::balance::BalanceParams) 
         cfg.pushes_n = p.clone();
     }
     cfg.pushes_at_mid_stance = req.tune_pushes_mid_stance;
+    cfg.push_moments = req.tune_push_moments.unwrap_or(0);
     if let Some(ws) = &req.tune_weights {
         for (k, v) in ws {
             match TUNE_WEIGHT_NAMES.iter().position(|n| n == k) {

@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 44] = [
+    pub const FIELDS: [&'static str; 47] = [
         "schema_version",
         "mode",
         "seconds",
@@ -52,6 +52,8 @@ impl WalkRequest {
         "planned_force_share",
         "whole_body_qp",
         "qp_torque_rate",
+        "torque_rate_nm_per_ms",
+        "step_timing",
         "shape_swing_fade",
         "tune",
         "tune_robust",
@@ -62,6 +64,7 @@ impl WalkRequest {
         "tune_window_s",
         "tune_pushes_n",
         "tune_pushes_mid_stance",
+        "tune_push_moments",
         "push_test",
         "push",
         "push_random",
@@ -104,6 +107,11 @@ impl WalkRequest {
             ("planned_force_share", self.planned_force_share.is_some()),
             ("whole_body_qp", self.whole_body_qp),
             ("qp_torque_rate", self.qp_torque_rate.is_some()),
+            (
+                "torque_rate_nm_per_ms",
+                self.torque_rate_nm_per_ms.is_some(),
+            ),
+            ("step_timing", self.step_timing.is_some()),
             ("shape_swing_fade", self.shape_swing_fade.is_some()),
             ("tune", self.tune),
             ("tune_robust", self.tune_robust),
@@ -114,6 +122,7 @@ impl WalkRequest {
             ("tune_window_s", self.tune_window_s.is_some()),
             ("tune_pushes_n", self.tune_pushes_n.is_some()),
             ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
+            ("tune_push_moments", self.tune_push_moments.is_some()),
             ("push_test", self.push_test),
             ("push", self.push.is_some()),
             ("push_random", self.push_random.is_some()),
@@ -215,13 +224,22 @@ impl WalkRequest {
             ));
         }
         self.validate_pushes(origin)?;
-        if let Some(r) = self.qp_torque_rate
-            && !(r.is_finite() && (0.1..=1e4).contains(&r))
-        {
-            return Err(err(
-                "qp_torque_rate",
-                format!("{r}: the torque rate bound must be 0.1–10000 N·m per ms"),
-            ));
+        if let Some(st) = &self.step_timing {
+            st.validate("step_timing")
+                .map_err(|e| err("step_timing", e.to_string()))?;
+        }
+        for (field, rate) in [
+            ("qp_torque_rate", self.qp_torque_rate),
+            ("torque_rate_nm_per_ms", self.torque_rate_nm_per_ms),
+        ] {
+            if let Some(r) = rate
+                && !(r.is_finite() && (0.1..=1e4).contains(&r))
+            {
+                return Err(err(
+                    field,
+                    format!("{r}: the torque rate bound must be 0.1–10000 N·m per ms"),
+                ));
+            }
         }
         if let Some(s) = self.planned_force_share
             && !(s.is_finite() && (0.0..=1.0).contains(&s))
@@ -241,6 +259,20 @@ impl WalkRequest {
                 "tune_pushes_n",
                 format!("{p:?}: at most 8 pushes of at most 5000 N each"),
             ));
+        }
+        if let Some(n) = self.tune_push_moments {
+            if !(1..=24).contains(&n) {
+                return Err(err(
+                    "tune_push_moments",
+                    format!("{n}: 1 to 24 moments over the stride"),
+                ));
+            }
+            if self.tune_pushes_mid_stance {
+                return Err(err(
+                    "tune_push_moments",
+                    "with `tune_pushes_mid_stance`: give one".into(),
+                ));
+            }
         }
         self.validate_tune(origin)
     }
@@ -316,11 +348,13 @@ impl WalkRequest {
                 ("tune_robust", self.tune_robust),
                 ("tune_weights", self.tune_weights.is_some()),
                 ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
+                ("tune_push_moments", self.tune_push_moments.is_some()),
                 ("tune_window_s", self.tune_window_s.is_some()),
                 ("tune_keep_shape", self.tune_keep_shape),
                 ("tune_particles", self.tune_particles.is_some()),
                 ("tune_iterations", self.tune_iterations.is_some()),
                 ("tune_pushes_n", self.tune_pushes_n.is_some()),
+                ("tune_push_moments", self.tune_push_moments.is_some()),
             ];
             if let Some((f, _)) = needs.iter().find(|n| n.1) {
                 return Err(err(f, "needs `tune`".into()));

@@ -32,6 +32,12 @@ fn full() -> WalkRequest {
         planned_force_share: Some(0.5),
         whole_body_qp: true,
         qp_torque_rate: Some(20.0),
+        torque_rate_nm_per_ms: Some(20.0),
+        step_timing: Some(biped_sim::balance::params::StepTiming {
+            gain_per_m: 8.0,
+            max_rate: 2.0,
+            deadband_m: 0.1,
+        }),
         shape_swing_fade: Some(Default::default()),
         tune: true,
         tune_robust: true,
@@ -42,6 +48,7 @@ fn full() -> WalkRequest {
         tune_window_s: Some(2.0),
         tune_pushes_n: Some(vec![100.0]),
         tune_pushes_mid_stance: true,
+        tune_push_moments: Some(4),
         push_test: true,
         push: Some(vec![crate::walk::request::PushSpec {
             force_n: 100.0,
@@ -106,8 +113,20 @@ fn each_rule_names_its_field() {
         r
     }
     type Case = (fn(&mut WalkRequest), &'static str);
-    let cases: [Case; 8] = [
+    let cases: [Case; 11] = [
         (|r| r.slope_deg = Some(45.0), "slope_deg"),
+        (
+            |r| r.torque_rate_nm_per_ms = Some(f64::NAN),
+            "torque_rate_nm_per_ms",
+        ),
+        (
+            |r| {
+                r.tune = true;
+                r.tune_push_moments = Some(25);
+            },
+            "tune_push_moments",
+        ),
+        (|r| r.tune_push_moments = Some(2), "tune_push_moments"),
         (|r| r.noise_deg = Some(-1.0), "noise_deg"),
         (|r| r.seconds = f64::NAN, "seconds"),
         (|r| r.push_scan = Some(0), "push_scan"),

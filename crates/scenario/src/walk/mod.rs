@@ -11,6 +11,7 @@ pub mod build;
 pub mod check;
 pub mod free;
 pub mod quality;
+pub mod recipe;
 pub mod request;
 pub mod studies;
 pub mod tune;

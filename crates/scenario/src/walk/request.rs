@@ -15,6 +15,7 @@ use std::path::PathBuf;
 
 use biped_model::Robot;
 use biped_sim::balance::SwingFade;
+use biped_sim::balance::params::StepTiming;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The request format this code reads and writes.
@@ -272,6 +273,15 @@ pub struct WalkRequest {
     /// Whole-body QP: bound on each torque's change, N·m per ms, 0.1–1e4 (default: the file's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub qp_torque_rate: Option<f64>,
+    /// Bound on each torque's change, N·m per ms, 0.1–1e4, in every allocation: computed
+    /// torque (also the QP's fallback) and the whole-body QP unless `qp_torque_rate` is
+    /// given (default: the `params` file's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_rate_nm_per_ms: Option<f64>,
+    /// Step-timing adaptation from the DCM (`biped_sim::balance::params::StepTiming`:
+    /// `gain_per_m`, `max_rate`, `deadband_m`; default: the `params` file's, else none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_timing: Option<StepTiming>,
     /// Joint kinds whose reshaping fades out over the swing (default: the file's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape_swing_fade: Option<SwingFade>,
@@ -304,6 +314,10 @@ pub struct WalkRequest {
     /// With `tune`: push at the push test's moment instead of the second snapshot (study).
     #[serde(default, skip_serializing_if = "is_false")]
     pub tune_pushes_mid_stance: bool,
+    /// With `tune`: apply each of `tune_pushes_n` at this many moments spread over one stride
+    /// (1–24; `TuneConfig::push_moments`) instead of at one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_push_moments: Option<usize>,
     /// Also find the largest 0.1 s pushes survived at mid-stance, both ways.
     #[serde(default, skip_serializing_if = "is_false")]
     pub push_test: bool,

@@ -77,9 +77,11 @@ pub fn tune_built(
         cfg.window_s,
         cfg.pushes_n,
         if cfg.pushes_at_mid_stance {
-            " at the first right mid-stance after one window"
+            " at the first right mid-stance after one window".to_string()
+        } else if cfg.push_moments > 0 {
+            format!(" at {} moments spread over a stride", cfg.push_moments)
         } else {
-            ""
+            String::new()
         },
         cfg.seed,
         out.cost,

@@ -32,6 +32,9 @@ pub(crate) struct Desired {
     pub(crate) dev_d: f64,
     /// COM velocity minus its reference, m/s.
     pub(crate) dev_v: f64,
+    /// The divergent component of motion's deviation, ξ − ξ_ref = (d − d_ref) + (v − v_ref)/ω,
+    /// ω = √(g / z_COM), m.
+    pub(crate) dcm_dev: f64,
 }
 
 impl Walker {
@@ -55,6 +58,8 @@ impl Walker {
         let dev_d = com[0] - ankle[0] - tg.d_ref;
         let dev_v = mom[0] / m.total_mass_kg - tg.v_ref;
         let placement = tg.w_place * (p.c_d * dev_d + p.c_v * dev_v);
+        let omega = (m.gravity_mps2 / com[1].max(0.05)).sqrt();
+        let dcm_dev = dev_d + dev_v / omega;
         let mut acc = [f64::NAN; NQ];
         let a_pitch = pddr + p.trunk_kp * (pr + p.lean_rad - q[2]) + p.trunk_kd * (pdr - qd[2]);
         acc[2] = a_pitch;
@@ -93,6 +98,7 @@ impl Walker {
             placement,
             dev_d,
             dev_v,
+            dcm_dev,
         }
     }
 }

@@ -20,6 +20,13 @@
 //!
 //! So the commanded torque never exceeds the limit *by construction* (a planned bound,
 //! not an actuator clip); the unconstrained demand is reported beside it.
+//!
+//! **Torque-rate band** (issue 22: "each joint torque changes by at most r N·m in any
+//! 1 ms — a bound, not a filter after it"): with `AllocInput::band` each torque's box is
+//! [lo_j, hi_j] = [max(−L_j, τ_prev,j − r dt), min(L_j, τ_prev,j + r dt)] instead of ±L_j.
+//! The active set is the same: the joint whose torque leaves its box by the most (relative
+//! to L_j) is fixed at the nearer edge and its acceleration set free. Without a band the
+//! rounds are the ±L_j ones above, bit for bit.
 
 use biped_dyn::NQ;
 
@@ -38,6 +45,23 @@ pub struct AllocInput<'a> {
     pub limit: [f64; 6],
     /// Joint index (0…5) of the stance hip, whose acceleration is always free.
     pub stance_hip: usize,
+    /// The torque-rate band (lo, hi) per joint, N·m, within ±`limit` (module header);
+    /// `None`: the box is ±`limit`.
+    pub band: Option<([f64; 6], [f64; 6])>,
+}
+
+/// The torque-rate band around `prev`: each torque within `step_nm` of its previous value
+/// and within ±`limit` (a previous torque outside the limit — the limit fell with the
+/// speed — gives the band's edge nearest to it inside the limit).
+pub fn rate_band(prev: &[f64; 6], step_nm: f64, limit: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
+    let mut lo = [0.0; 6];
+    let mut hi = [0.0; 6];
+    for j in 0..6 {
+        let l = limit[j];
+        lo[j] = (prev[j] - step_nm).clamp(-l, l);
+        hi[j] = (prev[j] + step_nm).clamp(-l, l);
+    }
+    (lo, hi)
 }
 
 /// Result of one allocation.
@@ -159,6 +183,57 @@ fn solve_partition(
     Some((full, tau))
 }
 
+/// The free joint whose torque exceeds ±L by the largest ratio, and its edge.
+fn worst_outside_limit(
+    inp: &AllocInput,
+    tau: &[f64; 6],
+    tau_known: &[bool; 6],
+) -> Option<(usize, f64)> {
+    let mut worst = None;
+    let mut worst_ratio = 1.0;
+    for j in 0..6 {
+        if tau_known[j] {
+            continue;
+        }
+        let ratio = tau[j].abs() / inp.limit[j];
+        if ratio > worst_ratio {
+            worst_ratio = ratio;
+            worst = Some((j, inp.limit[j].copysign(tau[j])));
+        }
+    }
+    worst
+}
+
+/// The free joint whose torque leaves its band by the most (relative to L), and the
+/// band's edge it left by.
+fn worst_outside_band(
+    inp: &AllocInput,
+    (lo, hi): &([f64; 6], [f64; 6]),
+    tau: &[f64; 6],
+    tau_known: &[bool; 6],
+) -> Option<(usize, f64)> {
+    let mut worst = None;
+    let mut worst_excess = 0.0;
+    for j in 0..6 {
+        if tau_known[j] {
+            continue;
+        }
+        let (excess, edge) = if tau[j] > hi[j] {
+            (tau[j] - hi[j], hi[j])
+        } else if tau[j] < lo[j] {
+            (lo[j] - tau[j], lo[j])
+        } else {
+            continue;
+        };
+        let rel = excess / inp.limit[j];
+        if rel > worst_excess {
+            worst_excess = rel;
+            worst = Some((j, edge));
+        }
+    }
+    worst
+}
+
 /// The torques of the computed-torque law within the limits (see the module header).
 pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
     let mut acc_known = [false; NQ];
@@ -181,27 +256,23 @@ pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
         if round == 0 {
             out.demand = tau;
         }
-        let mut worst = None;
-        let mut worst_ratio = 1.0;
-        for j in 0..6 {
-            if tau_known[j] {
-                continue;
-            }
-            let ratio = tau[j].abs() / inp.limit[j];
-            if ratio > worst_ratio {
-                worst_ratio = ratio;
-                worst = Some(j);
-            }
-        }
+        let worst = match &inp.band {
+            None => worst_outside_limit(inp, &tau, &tau_known),
+            Some(band) => worst_outside_band(inp, band, &tau, &tau_known),
+        };
         match worst {
             None => {
                 out.tau = tau;
                 return out;
             }
-            Some(j) => {
+            Some((j, edge)) => {
                 tau_known[j] = true;
-                tau_fixed[j] = inp.limit[j].copysign(tau[j]);
-                out.saturated |= 1 << j;
+                tau_fixed[j] = edge;
+                if edge.abs() >= inp.limit[j] {
+                    out.saturated |= 1 << j;
+                } else {
+                    out.rate_limited |= 1 << j;
+                }
                 if j == inp.stance_hip {
                     acc_known[2] = false;
                     out.pitch_freed = true;
@@ -217,90 +288,5 @@ pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use biped_dyn::{Data, Model, compute_terms, forward_dynamics};
-
-    fn setup() -> (Model, Data, [f64; NQ], [f64; NQ]) {
-        let robot = biped_model::Robot::default_robot().expect("robot");
-        let model = Model::new(&robot).expect("model");
-        let data = Data::new(&model);
-        let q = [0.1, 0.7, 0.05, 0.3, -0.4, 0.1, -0.2, -0.1, 0.05];
-        let qd = [0.8, -0.1, 0.2, 1.0, -2.0, 0.5, -1.0, 0.3, -0.2];
-        (model, data, q, qd)
-    }
-
-    #[test]
-    fn known_accelerations_are_met_by_forward_dynamics() {
-        // Second method: biped-dyn's forward dynamics with the allocated torques must give
-        // back the requested accelerations (to round-off, 1e-9).
-        let (model, mut data, q, qd) = setup();
-        compute_terms(&model, &mut data, &q, &qd);
-        let mut h = [0.0; NQ];
-        for i in 0..NQ {
-            h[i] = data.cqd[i] + data.g[i];
-        }
-        let q_contact = [5.0, 300.0, 12.0, -4.0, 3.0, 20.0, 0.0, 0.0, 0.0];
-        let want = [f64::NAN, f64::NAN, 0.3, f64::NAN, 1.0, -2.0, 0.5, 0.2, -1.0];
-        let d = data.d;
-        let out = allocate_torques(&AllocInput {
-            d: &d,
-            h,
-            q_contact,
-            acc: want,
-            limit: [1e6; 6],
-            stance_hip: 0,
-        });
-        assert_eq!(out.saturated, 0);
-        let mut qf = q_contact;
-        for j in 0..6 {
-            qf[3 + j] += out.tau[j];
-        }
-        let qdd = forward_dynamics(&model, &mut data, &q, &qd, &qf).expect("fd");
-        for i in [2, 4, 5, 6, 7, 8] {
-            approx::assert_abs_diff_eq!(qdd[i], want[i], epsilon = 1e-9);
-        }
-    }
-
-    #[test]
-    fn saturated_torques_stay_at_the_limit_and_free_their_joint() {
-        let (model, mut data, q, qd) = setup();
-        compute_terms(&model, &mut data, &q, &qd);
-        let mut h = [0.0; NQ];
-        for i in 0..NQ {
-            h[i] = data.cqd[i] + data.g[i];
-        }
-        let want = [
-            f64::NAN,
-            f64::NAN,
-            0.0,
-            f64::NAN,
-            4000.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        ];
-        let d = data.d;
-        let inp = AllocInput {
-            d: &d,
-            h,
-            q_contact: [0.0, 588.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            acc: want,
-            limit: [30.0; 6],
-            stance_hip: 0,
-        };
-        let out = allocate_torques(&inp);
-        assert!(
-            out.demand[1].abs() > 30.0,
-            "the test must demand too much: {:?}",
-            out.demand
-        );
-        for t in out.tau {
-            assert!(t.abs() <= 30.0 + 1e-9, "{t}");
-        }
-        assert!(out.saturated & 0b10 != 0);
-        // The saturated joint's torque is exactly at its limit with the demand's sign.
-        approx::assert_abs_diff_eq!(out.tau[1], 30.0f64.copysign(out.demand[1]), epsilon = 1e-12);
-    }
-}
+#[path = "alloc_tests.rs"]
+mod tests;

@@ -6,6 +6,9 @@
 //! together every `every_steps` steps, its torques held in between, with the torque-rate
 //! bound from the last solve. A failed QP falls back to computed torque, flagged.
 //!
+//! With `BalanceSettings::torque_rate_nm_per_ms` the computed torque keeps each torque
+//! within r·dt of the last step's (the allocation's box, not a filter after it).
+//!
 //! With a planned stride and `planned_force_share` s > 0, the contact force in the computed
 //! torque is (1 − s) × measured + s × the plan's sphere forces at the clock.
 
@@ -70,10 +73,14 @@ impl Walker {
                 f_ref,
                 limit,
                 // The rate bound from the last solve's torques, r · (every_steps · dt).
-                prev: wset.torque_rate_nm_per_ms.and_then(|r| {
-                    let per_solve_ms = f64::from(wset.every_steps) * dt * 1e3;
-                    s.held.map(|h| (h.tau, r * per_solve_ms))
-                }),
+                // The QP's own bound, else the allocation's (`torque_rate_nm_per_ms`).
+                prev: wset
+                    .torque_rate_nm_per_ms
+                    .or(set.torque_rate_nm_per_ms)
+                    .and_then(|r| {
+                        let per_solve_ms = f64::from(wset.every_steps) * dt * 1e3;
+                        s.held.map(|h| (h.tau, r * per_solve_ms))
+                    }),
             };
             // The QP's buffers only on the steps that solve it (off the heap).
             let mut qp = DenseQp::default();
@@ -95,6 +102,11 @@ impl Walker {
                     acc: des.acc,
                     limit,
                     stance_hip: 3 * tg.stance,
+                    // The rate bound from the last step's torques, r · dt.
+                    band: set.torque_rate_nm_per_ms.and_then(|r| {
+                        s.held
+                            .map(|h| crate::balance::alloc::rate_band(&h.tau, r * dt * 1e3, &limit))
+                    }),
                 });
                 // A failed QP falls back to computed torque (flagged).
                 a.singular |= set.whole_body_qp.is_some();

@@ -21,6 +21,7 @@ impl Walker {
         load: f64,
         t: f64,
         swing_phase: f64,
+        rate: f64,
     ) -> f64 {
         let set = &self.settings;
         let h = self.plant.dt();
@@ -35,7 +36,7 @@ impl Walker {
         // The clock waits at the swing foot's reference heel strike for its contact.
         let swing_off = if swing == 0 { 0.0 } else { phi_l };
         let leg_phase = |clk: f64| (clk / period - swing_off).rem_euclid(1.0);
-        let mut clock = c + h;
+        let mut clock = c + h * rate;
         if leg_phase(clock) < leg_phase(c) && s.waited_s < set.max_wait_s {
             clock = c;
             s.waited_s += h;

@@ -84,7 +84,8 @@ pub struct WalkerState {
     pub waited_s: f64,
     /// Steps taken.
     pub steps: u64,
-    /// The whole-body QP's last allocation, held between its solves.
+    /// The last allocation: the whole-body QP's, held between its solves; with a torque-rate
+    /// bound, the torques the next step's band is centred on.
     pub held: Option<AllocOutput>,
 }
 
@@ -117,6 +118,8 @@ pub struct BalanceStep {
     /// With the whole-body QP, on the steps that solve it: the engaged spheres (bit s) and
     /// the forces (f_n, f_t per sphere, N) it planned (zero on held steps and without the QP).
     pub wbc: (u8, [f64; 8]),
+    /// The rate of the reference clock over this step (1 without step-timing adaptation).
+    pub clock_rate: f64,
 }
 
 impl Walker {
@@ -271,6 +274,10 @@ impl Walker {
             placement_rad: des.placement,
             strike: None,
             wbc,
+            clock_rate: match &self.settings.step_timing {
+                Some(st) if tg.w_place > 0.0 => st.rate(des.dcm_dev),
+                _ => 1.0,
+            },
         };
         (info, tg.swing_phase)
     }
@@ -286,11 +293,11 @@ impl Walker {
         t: f64,
         swing_phase: f64,
     ) {
-        if self.settings.whole_body_qp.is_some() {
+        if self.settings.whole_body_qp.is_some() || self.settings.torque_rate_nm_per_ms.is_some() {
             s.held = Some(info.alloc);
         }
         let stance = s.stance;
-        let clock = self.advance_clock(p, s, load[1 - stance], t, swing_phase);
+        let clock = self.advance_clock(p, s, load[1 - stance], t, swing_phase, info.clock_rate);
         if s.stance != stance {
             info.strike = Some(s.stance);
         }

@@ -32,6 +32,7 @@ pub mod sensed;
 pub mod sensors;
 pub mod setup;
 pub mod shape;
+pub mod step_timing;
 pub mod summary;
 mod targets;
 pub mod tracked;

@@ -254,7 +254,17 @@ pub struct BalanceSettings {
     /// MJCF limits them (module [`crate::balance::joint_stops`]); off by default (the
     /// committed sets were tuned without them).
     pub joint_stops: bool,
+    /// The computed-torque allocation's torque-rate bound, N·m per ms: each joint torque
+    /// within r·dt of the previous step's (module [`crate::balance::alloc`]), also where
+    /// the whole-body QP falls back to computed torque. `None`: unbounded. The QP's own
+    /// bound is `WbcSettings::torque_rate_nm_per_ms`.
+    pub torque_rate_nm_per_ms: Option<f64>,
+    /// Step-timing adaptation from the divergent component of motion (module
+    /// [`crate::balance::clock`]); `None`: the clock runs at real time.
+    pub step_timing: Option<StepTiming>,
 }
+
+pub use crate::balance::step_timing::StepTiming;
 
 impl Default for BalanceSettings {
     fn default() -> Self {
@@ -271,6 +281,8 @@ impl Default for BalanceSettings {
             planned_force_share: 0.0,
             whole_body_qp: None,
             shape_swing_fade: crate::balance::shape::SwingFade::default(),
+            torque_rate_nm_per_ms: None,
+            step_timing: None,
         }
     }
 }
@@ -298,6 +310,17 @@ impl BalanceSettings {
         }
         if let Some(w) = &self.whole_body_qp {
             w.validate()?;
+        }
+        if let Some(st) = &self.step_timing {
+            st.validate("balance.step_timing")?;
+        }
+        if let Some(r) = self.torque_rate_nm_per_ms
+            && !(r.is_finite() && r > 0.0 && r <= 1e4)
+        {
+            return Err(SimError::BadSetting {
+                field: "balance.torque_rate_nm_per_ms".into(),
+                message: format!("must be a rate in (0, 10000] N·m per ms, got {r}"),
+            });
         }
         for (field, v, lo, hi) in [
             ("balance.strike_load_n", self.strike_load_n, 0.0, 1e4),

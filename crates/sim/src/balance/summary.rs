@@ -78,6 +78,8 @@ pub fn summary_json(
         "allocation": if w.settings.whole_body_qp.is_some() { "whole-body QP (biped_sim::balance::wbc)" } else { "computed torque with the measured contact force (biped_sim::balance::alloc)" },
         "whole_body_qp": w.settings.whole_body_qp,
         "shape_swing_fade": w.settings.shape_swing_fade,
+        "torque_rate_nm_per_ms": w.settings.torque_rate_nm_per_ms,
+        "step_timing": w.settings.step_timing,
         "fallback_steps": m.fallback_steps,
         "estimator": match r.estimator_error {
             None => "oracle: the plant's true state (our walk's reference)",

@@ -66,6 +66,11 @@ pub struct TuneConfig {
     /// Push at the push test's moment (the first right mid-stance after one window, reached
     /// by the warm start) instead of at the second snapshot.
     pub pushes_at_mid_stance: bool,
+    /// Push moments spread over one stride (issue 22: "pushes at any moment"): with n > 0
+    /// each push is applied at the n moments t_k = t₁ + (k + ½)·T/n, k = 0…n−1, after the
+    /// second snapshot t₁ (T the reference stride time), from the states the warm start
+    /// reaches there, instead of at one moment. 0: one moment (the fields above).
+    pub push_moments: usize,
     /// The swarm's preset (default: Clerc–Kennedy constriction; see docs/pso.md).
     pub variant: biped_pso::Variant,
     /// Which parameters the swarm moves (in [`crate::balance::PARAM_NAMES`] order; the
@@ -92,6 +97,7 @@ impl TuneConfig {
             phase0: 0.2,
             pushes_n: vec![200.0, -200.0],
             pushes_at_mid_stance: false,
+            push_moments: 0,
             variant: biped_pso::Variant::Constriction,
             free: Vec::new(),
         }
@@ -259,9 +265,14 @@ fn tune_on_with<F: FnMut(usize, f64)>(
     } else {
         snaps.last().copied()
     };
-    if let Some(snap) = push_snap {
+    let push_snaps = match (cfg.push_moments, snaps.get(1)) {
+        (0, _) => push_snap.into_iter().collect(),
+        (n, Some(&second)) => spread_snapshots(walker, &cfg.start, second, n),
+        (_, None) => Vec::new(),
+    };
+    for snap in &push_snaps {
         for &f in &cfg.pushes_n {
-            scen.push((0, snap, Some(f)));
+            scen.push((0, *snap, Some(f)));
         }
     }
     for (k, w) in others.iter().enumerate() {
@@ -341,6 +352,32 @@ fn tune_on_with<F: FnMut(usize, f64)>(
         evaluations,
         steps,
     })
+}
+
+/// The states the warm start `p` reaches from `from` at t₁ + (k + ½)·T/n, k = 0…n−1 (fewer
+/// if it falls or diverges on the way).
+fn spread_snapshots(
+    walker: &Walker,
+    p: &BalanceParams,
+    from: WalkerState,
+    n: usize,
+) -> Vec<WalkerState> {
+    let mut ws = Workspace::new(&walker.plant);
+    let mut s = from;
+    let t1 = from.dyn_state.t;
+    let period = walker.stride_time_s();
+    let ext = crate::balance::control::External::default();
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let t_k = t1 + (k as f64 + 0.5) * period / n as f64;
+        while s.dyn_state.t < t_k {
+            if walker.step_with(p, &mut ws, &mut s, &ext).is_err() {
+                return out;
+            }
+        }
+        out.push(s);
+    }
+    out
 }
 
 #[allow(dead_code)]

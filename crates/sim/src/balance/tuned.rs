@@ -51,6 +51,30 @@ pub struct TunedFile {
     /// then left; absent: the report's ±100 N·m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit_nm: Option<[f64; 6]>,
+    /// The torque-rate bound the parameters were tuned with, N·m per ms
+    /// (`BalanceSettings::torque_rate_nm_per_ms`; absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_rate_nm_per_ms: Option<f64>,
+    /// The step-timing adaptation the parameters were tuned with (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_timing: Option<crate::balance::params::StepTiming>,
+    /// The recipe that wrote the file (`walk --tune --recipe`), if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recipe: Option<RecipeStamp>,
+}
+
+/// What a tuned file says of the recipe that made it (issue 22's regenerable tuning).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecipeStamp {
+    /// The recipe's name.
+    pub recipe: String,
+    /// FNV-1a 64 of the recipe file's bytes (hex).
+    pub fnv1a: String,
+    /// The stage that wrote the file.
+    pub stage: String,
+    /// The commit of the code that ran it (`git rev-parse HEAD`; `unknown` outside a checkout).
+    pub commit: String,
 }
 
 fn bad(origin: &str, message: String) -> SimError {
@@ -72,6 +96,18 @@ pub fn parse_tuned(text: &str, origin: &str) -> Result<TunedFile, SimError> {
     f.params
         .validate()
         .map_err(|e| bad(origin, e.to_string()))?;
+    if let Some(st) = &f.step_timing {
+        st.validate("step_timing")
+            .map_err(|e| bad(origin, e.to_string()))?;
+    }
+    if let Some(r) = f.torque_rate_nm_per_ms
+        && !(r.is_finite() && r > 0.0 && r <= 1e4)
+    {
+        return Err(bad(
+            origin,
+            format!("torque_rate_nm_per_ms: must be a rate in (0, 10000] N·m per ms, got {r}"),
+        ));
+    }
     if let Some(l) = &f.torque_limit_nm {
         crate::pd::validate_torque_limits(l).map_err(|e| bad(origin, e.to_string()))?;
     }
@@ -118,6 +154,8 @@ pub fn tuned_walker(
         planned_force_share: file.planned_force_share,
         whole_body_qp: file.whole_body_qp,
         shape_swing_fade: file.shape_swing_fade,
+        torque_rate_nm_per_ms: file.torque_rate_nm_per_ms.or(base.torque_rate_nm_per_ms),
+        step_timing: file.step_timing.or(base.step_timing),
         ..base
     };
     if let (None, Some(l)) = (&robot.torque_limits_nm, file.torque_limit_nm) {
