@@ -32,7 +32,25 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     let mut long = None;
     let mut scone = None;
     let mut motor = None;
+    let mut spread = Vec::new();
     if !quick {
+        // Issue 22's protocol: 0.1 s pushes at 24 moments over the stride, 30 and 50 N·s.
+        for ns in [30.0, 50.0] {
+            let q = WalkRequest {
+                seconds: claim_s,
+                push_random: Some(24),
+                push_ns: Some(ns),
+                ..WalkRequest::default()
+            };
+            let t0 = std::time::Instant::now();
+            let r = simulate(&q, false, None)?;
+            rep.time(
+                format!("free walking / {ns:.0} N·s pushes at 24 moments"),
+                t0,
+            );
+            rep.summary(&format!("walk_balanced_pushes_{ns:.0}ns"), summary(&r));
+            spread.push((ns, summary(&r)));
+        }
         // The same set with the torque limits of the motor `sizing` chose (its peak).
         let m = WalkRequest {
             seconds: claim_s,
@@ -76,10 +94,11 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
          torques. The controller tracks the scaled human reference, phase-locked to the robot's \
          own heel strikes, by computed torque with the measured foot forces (feedforward from \
          inverse dynamics, eq. 3.26), within the 100 N·m limits by its own allocation (no \
-         actuator clip), holds the trunk through the stance hip and places the swing foot by \
-         SIMBICON's law; the human targets carry a small periodic reshaping (12 Fourier \
-         coefficients); its 30 parameters were tuned by the project's swarm from snapshots \
-         (fixtures/walk/balanced.json). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
+         actuator clip) and each torque within 20 N·m per ms of the last, holds the trunk \
+         through the stance hip and places the swing foot by SIMBICON's law; the human targets \
+         carry a small periodic reshaping (12 Fourier coefficients); its 30 parameters were \
+         tuned by the project's swarm from snapshots (fixtures/walk/balanced.json, regenerated \
+         by `cargo xtask walk --tune --recipe fixtures/walk/recipes/default.json`). Ground: Shore-A 80 rubber sole on rigid ground (Hertz, \
          k = 2.89e6 N/m^1.5). See docs/walking.md.",
     );
     s.text(format!(
@@ -114,7 +133,7 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         "balanced: RMS error vs the human reference, hip/knee/ankle R | L (deg)",
         "\"almost exactly\"",
         rms_cell(&sm),
-        "reference re-phased at each heel strike; aim ≤ 5°",
+        "reference re-phased at each heel strike; aim ≤ 4° (issue 22); the collocation optimum of the same robot (OpenSim Moco, periodic, ±100 N·m) tracks at 0.9–1.9°",
     );
     let shares = |v: &Value| {
         biped_sim::JOINT_NAMES
@@ -157,6 +176,36 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
             "one moment is one sample of a quantity that varies stride to stride (docs/walking-notebook.md item 20)",
         );
     }
+    for (ns, v) in &spread {
+        let sh = &v["push_spread"]["share_survived"];
+        let pct = |k: &str| {
+            sh[k]
+                .as_f64()
+                .map_or("—".to_string(), |x| format!("{:.0} %", 100.0 * x))
+        };
+        s.row(
+            format!("balanced: {ns:.0} N·s pushes (0.1 s) at 24 moments over the stride, survived forward / backward"),
+            if *ns < 40.0 { "≥ 23 of 24 (96 %) both ways (issue 22)" } else { "≥ 20 of 24 (83 %) both ways (issue 22)" },
+            format!("{} / {}", pct("forward"), pct("backward")),
+            "t_k = 4 s + (k + ½)·T/24, no fall within 4 s after the push (docs/walking.md)",
+        );
+    }
+    s.row(
+        "balanced: largest torque change within 1 ms (N·m), hip/knee/ankle R | L",
+        "≤ 20 (issue 22)",
+        {
+            let c = &sm["torque_change_max_nm_per_ms"];
+            let g = |j: &str| c[j].as_f64().map_or("—".to_string(), |x| format!("{x:.1}"));
+            format!(
+                "{}/{}/{} | {}/{}/{}",
+                g("hip_r"), g("knee_r"), g("ankle_r"), g("hip_l"), g("knee_l"), g("ankle_l")
+            )
+        },
+        format!(
+            "a bound of {} N·m per ms in the allocation, not a filter (`torque_rate_nm_per_ms`); the collocation optimum changes by ≤ 5 N·m per ms",
+            sm["torque_rate_nm_per_ms"]
+        ),
+    );
     let mc = &main.motor_check.json();
     s.row(
         format!(

@@ -1,8 +1,9 @@
 //! The consistent stride and the walk that tracks it in `cargo xtask reproduce` (issue 10):
 //! the plan of the default robot (planned afresh in the full run, the committed one checked
-//! in `--quick`) against the issue's collocation numbers, and the second and third committed
-//! sets (`fixtures/walk/balanced_planned.json`, computed torque with half the planned
-//! forces; `fixtures/walk/balanced_qp.json`, the whole-body QP) walking on it.
+//! in `--quick`) against the issue's collocation numbers, and the named alternative set
+//! (`fixtures/walk/balanced_qp.json`, the whole-body QP) walking on it. (The computed-torque
+//! set that tracked the plan with half its forces was retired in issue 22: no recipe makes
+//! it, and the default and the QP set each do better what it did.)
 
 use anyhow::Result;
 
@@ -148,11 +149,8 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         "The planned stride: joint angles against the human mean ± SD, joint torques, sphere forces",
         "stride_plan",
     );
-    committed_walk(rep, &PLANNED_WALK)
+    Ok(())
 }
-
-/// `fixtures/walk/balanced_planned.json`: the second committed set, tracking the plan.
-pub const PLANNED_SET: &str = "walk/balanced_planned.json";
 
 /// A committed set that `reproduce` walks in a section of its own.
 pub struct CommittedWalk {
@@ -167,19 +165,6 @@ pub struct CommittedWalk {
     /// Output file prefix and summary key ("walk_planned").
     pub prefix: &'static str,
 }
-
-/// The second committed set, tracking the plan by computed torque.
-pub const PLANNED_WALK: CommittedWalk = CommittedWalk {
-    set: PLANNED_SET,
-    label: "planned set",
-    title: "Free walking (issue 10): tracking the consistent stride",
-    text: "The second committed set (fixtures/walk/balanced_planned.json): the same controller \
-         tracking the planned stride instead of the human one, with half of the contact force \
-         in its computed torque taken from the plan (the plan's push-off in double support); \
-         tuned by the swarm in two stages. It walks with the human stride timing; the default \
-         set (section above) is the more robust one. docs/walking-notebook.md item 17.",
-    prefix: "walk_planned",
-};
 
 /// `fixtures/walk/balanced_qp.json`: the third committed set, tracking the plan with the
 /// whole-body QP.

@@ -138,7 +138,7 @@ fn run_json(args: &[&str]) -> Value {
 fn ten_second_walks_of_every_committed_set_hold() {
     for set in [
         "balanced",
-        "balanced_planned",
+        "balanced_stage8",
         "balanced_qp",
         "balanced_qp_start",
     ] {

@@ -293,15 +293,23 @@ fn plan_flags_bad_input_is_one_line_and_exit_2() {
 }
 
 #[test]
-fn the_planned_set_replays_with_its_plan_and_human_stride_timing() {
-    // fixtures/walk/balanced_planned.json names its plan (stride_plan.json beside it): the
-    // walk tracks it, and its stride time is the human's within 10 % (issue 10's aim; the
-    // committed run measured 1.227 s against 1.226 s over 10 s).
-    let v = walk_6s("fixtures/walk/balanced_planned.json");
-    assert_eq!(v["fell"], false, "{}", v["fall_reason"]);
+fn a_plan_with_a_share_of_its_forces_is_tracked() {
+    // `--plan FILE --planned-force-share S` (the retired planned set's settings, on the
+    // default set): the walk tracks the plan and says so; the share is echoed.
+    let (code, out, err) = common::xtask(&[
+        "walk",
+        "--seconds",
+        "2",
+        "--plan",
+        "fixtures/walk/stride_plan.json",
+        "--planned-force-share",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert_eq!(v["tracks"], "planned stride (biped_sim::stride)");
     assert_eq!(v["planned_force_share"], 0.5);
-    assert_human_stride_time(&v);
 }
 
 #[test]
@@ -378,10 +386,6 @@ fn the_qp_set_walks_with_the_human_stride_and_no_fallback() {
 }
 
 /// A 6 s balanced walk of a committed set, its JSON summary.
-fn walk_6s(params: &str) -> serde_json::Value {
-    walk_for(params, "6")
-}
-
 /// A balanced walk of a committed set for `seconds`, its JSON summary.
 fn walk_for(params: &str, seconds: &str) -> serde_json::Value {
     let (code, out, err) = xtask(&[

@@ -145,3 +145,30 @@ fn a_bad_recipe_is_refused_naming_where() {
         .to_string();
     assert!(missing.contains("cannot read"), "{missing}");
 }
+
+#[test]
+fn the_comparison_is_bit_for_bit_on_the_parameters_and_reads_absent_limits_as_the_reports() {
+    // A file without torque limits and the same file naming the report's ±100 N·m walk the
+    // same: no difference. One ulp in one gain is one.
+    use biped_scenario::walk::recipe::tuned_differences;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/walk/balanced_qp.json"
+    );
+    let a = read_tuned(Path::new(path)).expect("the QP set");
+    let mut b = a.clone();
+    b.torque_limit_nm = Some([100.0; 6]);
+    assert!(tuned_differences(&a, &b).is_empty());
+    let mut x = b.params.to_array();
+    x[1] = f64::from_bits(x[1].to_bits() + 1);
+    b.params = biped_sim::balance::BalanceParams::from_slice(&x).expect("params");
+    let d = tuned_differences(&a, &b);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(d[0].starts_with("params."), "{d:?}");
+    b.torque_limit_nm = Some([120.0; 6]);
+    assert!(
+        tuned_differences(&a, &b)
+            .iter()
+            .any(|f| f == "torque_limit_nm")
+    );
+}

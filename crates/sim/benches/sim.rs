@@ -115,14 +115,13 @@ fn balanced(c: &mut Criterion) {
         serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("json");
     let params: BalanceParams = serde_json::from_value(v["params"].clone()).expect("params");
     let robot = biped_model::Robot::default_robot().expect("robot");
-    let w = balanced_walker(
-        &robot,
-        GroundChoice::RubberSole,
-        0.0,
-        params,
-        BalanceSettings::default(),
-    )
-    .expect("walker");
+    // The default set as `walk` runs it: with its torque-rate bound (issue 22).
+    let settings = BalanceSettings {
+        torque_rate_nm_per_ms: v["torque_rate_nm_per_ms"].as_f64(),
+        ..BalanceSettings::default()
+    };
+    let w =
+        balanced_walker(&robot, GroundChoice::RubberSole, 0.0, params, settings).expect("walker");
     let s0 = w.initial_state(0.2);
     let mut group = c.benchmark_group("balanced");
     group.sample_size(10);
@@ -132,22 +131,14 @@ fn balanced(c: &mut Criterion) {
             one.install(|| black_box(run_balanced(&w, &s0, &RunOptions::plain(10.0), &mut Quiet)))
         })
     });
-    // The second and third committed sets, both tracking the committed plan: computed
-    // torque with half the planned forces, and the whole-body QP at 1 kHz.
-    for (name, file) in [
-        ("walk_10s_planned_1t", "balanced_planned.json"),
-        ("walk_10s_qp_1t", "balanced_qp.json"),
-    ] {
-        let wp = plan_walker(&robot, file);
-        let sp = wp.initial_state(0.2);
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                one.install(|| {
-                    black_box(run_balanced(&wp, &sp, &RunOptions::plain(10.0), &mut Quiet))
-                })
-            })
-        });
-    }
+    // The named alternative set, tracking the committed plan with the whole-body QP at 1 kHz.
+    let wp = plan_walker(&robot, "balanced_qp.json");
+    let sp = wp.initial_state(0.2);
+    group.bench_function("walk_10s_qp_1t", |b| {
+        b.iter(|| {
+            one.install(|| black_box(run_balanced(&wp, &sp, &RunOptions::plain(10.0), &mut Quiet)))
+        })
+    });
     let jobs: Vec<usize> = (0..16).collect();
     for threads in [1, 2] {
         let p = pool(threads);

@@ -19,6 +19,18 @@ fn committed() -> BalanceParams {
     serde_json::from_value(v["params"].clone()).expect("params")
 }
 
+/// The committed set's settings (its torque-rate bound and step timing, as the walk reads
+/// them from the file).
+fn committed_settings() -> BalanceSettings {
+    let f = biped_sim::balance::parse_tuned(biped_sim::balance::BALANCED_JSON, "balanced.json")
+        .expect("the committed set");
+    BalanceSettings {
+        torque_rate_nm_per_ms: f.torque_rate_nm_per_ms,
+        step_timing: f.step_timing,
+        ..BalanceSettings::default()
+    }
+}
+
 fn walker(p: BalanceParams) -> Walker {
     let robot = biped_model::Robot::default_robot().expect("robot");
     balanced_walker(
@@ -26,7 +38,7 @@ fn walker(p: BalanceParams) -> Walker {
         GroundChoice::RubberSole,
         0.0,
         p,
-        BalanceSettings::default(),
+        committed_settings(),
     )
     .expect("walker")
 }

@@ -11,14 +11,22 @@ use biped_sim::balance::{
     balanced_walker, committed_params, run_balanced,
 };
 
+/// The committed default set with its own settings (its torque-rate bound), as `walk` runs it.
 fn walker() -> Walker {
     let robot = biped_model::Robot::default_robot().expect("robot");
+    let f = biped_sim::balance::parse_tuned(biped_sim::balance::BALANCED_JSON, "balanced.json")
+        .expect("the committed set");
+    let settings = BalanceSettings {
+        torque_rate_nm_per_ms: f.torque_rate_nm_per_ms,
+        step_timing: f.step_timing,
+        ..BalanceSettings::for_robot(&robot)
+    };
     balanced_walker(
         &robot,
         GroundChoice::RubberSole,
         0.0,
         committed_params().expect("params").0,
-        BalanceSettings::for_robot(&robot),
+        settings,
     )
     .expect("walker")
 }

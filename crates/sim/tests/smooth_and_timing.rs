@@ -8,12 +8,13 @@ use biped_sim::balance::{
     BalanceParams, BalanceSettings, External, GroundChoice, Walker, WalkerState, balanced_walker,
 };
 
+/// The stage-8 set (tuned without the bound and the step timing: what they change shows).
 fn committed() -> BalanceParams {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/walk/balanced.json"
+        "/../../fixtures/walk/balanced_stage8.json"
     );
-    let text = std::fs::read_to_string(path).expect("fixtures/walk/balanced.json");
+    let text = std::fs::read_to_string(path).expect("fixtures/walk/balanced_stage8.json");
     let v: serde_json::Value = serde_json::from_str(&text).expect("json");
     serde_json::from_value(v["params"].clone()).expect("params")
 }

@@ -16,12 +16,20 @@
 use biped_sim::balance::tune::tune_on_every_rollout;
 use biped_sim::balance::{
     BalanceParams, BalanceSettings, GroundChoice, TuneConfig, TuneOutcome, Walker, balanced_walker,
-    committed_params, tune,
+    tune,
 };
 
+/// The stage-8 set (`fixtures/walk/balanced_stage8.json`, the default when the recorded
+/// result was made): the recording's start, whatever the default is today.
 fn walker() -> Walker {
     let robot = biped_model::Robot::default_robot().expect("robot");
-    let p = committed_params().expect("committed").0;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/walk/balanced_stage8.json"
+    );
+    let p = biped_sim::balance::read_tuned(std::path::Path::new(path))
+        .expect("fixtures/walk/balanced_stage8.json")
+        .params;
     balanced_walker(
         &robot,
         GroundChoice::RubberSole,

@@ -13,12 +13,12 @@
 //! `replan` (then this robot's stride is planned afresh, a few seconds) — the same rule for
 //! every entry point. `plan` replaces the file's plan; `plan_stride` plans first.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use biped_model::Robot;
 use biped_sim::balance::{
-    BalanceSettings, TuneConfig, Walker, WbcSettings, balanced_walker, committed_params,
-    plan_check_level, plan_fits, read_plan_file, read_tuned,
+    BALANCED_JSON, BalanceSettings, TuneConfig, Walker, WbcSettings, balanced_walker,
+    embedded_plan, parse_tuned, plan_check_level, plan_fits, read_plan_file, read_tuned,
 };
 use biped_sim::stride::{PlanSettings, PlanSummary, StridePlan, plan_stride};
 use biped_sizing::{Catalogue, Motor};
@@ -199,34 +199,42 @@ pub fn build_walker(
         .validate()
         .map_err(|e| spec("torque_limit_nm", e.to_string()))?;
     let mut notes = Vec::new();
-    // The parameters, and the planned stride they track (if any).
-    let mut wbc = None;
-    let (params, source, tracked) = match &req.params {
-        Some(p) => {
-            let f = read_tuned(p).map_err(|e| spec("params", e.to_string()))?;
-            wbc = f.whole_body_qp;
-            settings.shape_swing_fade = f.shape_swing_fade;
-            settings.torque_rate_nm_per_ms = f.torque_rate_nm_per_ms;
-            settings.step_timing = f.step_timing;
-            if let (None, None, Some(l)) = (
-                &req.torque_limit_nm,
-                &robot.torque_limits_nm,
-                f.torque_limit_nm,
-            ) {
-                settings.torque_limit_nm = l;
-            }
-            let plan = match &f.plan {
-                Some(rel) => {
-                    let path = p.parent().unwrap_or(Path::new(".")).join(rel);
-                    let plan = read_plan_file(&path).map_err(|e| spec("params", e.to_string()))?;
-                    Some((plan, f.planned_force_share))
-                }
-                None => None,
-            };
-            (f.params, p.display().to_string(), plan)
-        }
-        None => (committed_params()?.0, COMMITTED_SOURCE.to_string(), None),
+    // The parameters file (the embedded default set when none is given): its parameters,
+    // its settings, and the planned stride it tracks (if any).
+    let (f, dir, source) = match &req.params {
+        Some(p) => (
+            read_tuned(p).map_err(|e| spec("params", e.to_string()))?,
+            p.parent().unwrap_or(Path::new(".")).to_path_buf(),
+            p.display().to_string(),
+        ),
+        None => (
+            parse_tuned(BALANCED_JSON, "the embedded fixtures/walk/balanced.json")
+                .map_err(|e| spec("params", e.to_string()))?,
+            PathBuf::from("."),
+            COMMITTED_SOURCE.to_string(),
+        ),
     };
+    let mut wbc = f.whole_body_qp;
+    settings.shape_swing_fade = f.shape_swing_fade;
+    settings.torque_rate_nm_per_ms = f.torque_rate_nm_per_ms;
+    settings.step_timing = f.step_timing;
+    if let (None, None, Some(l)) = (
+        &req.torque_limit_nm,
+        &robot.torque_limits_nm,
+        f.torque_limit_nm,
+    ) {
+        settings.torque_limit_nm = l;
+    }
+    let tracked = match &f.plan {
+        Some(rel) if req.params.is_some() => {
+            let path = dir.join(rel);
+            let plan = read_plan_file(&path).map_err(|e| spec("params", e.to_string()))?;
+            Some((plan, f.planned_force_share))
+        }
+        Some(_) => Some((embedded_plan()?, f.planned_force_share)),
+        None => None,
+    };
+    let params = f.params;
     let share = match req.planned_force_share {
         Some(v) => v,
         None => tracked.as_ref().map(|t| t.1).unwrap_or(0.0),

@@ -59,6 +59,12 @@ fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<(), ScenarioError> {
     std::fs::write(path, text + "\n").map_err(|e| err(path, "file", format!("cannot write: {e}")))
 }
 
+/// A file's torque limits, the report's ±100 N·m where it names none.
+fn limits(f: &TunedFile) -> [f64; 6] {
+    f.torque_limit_nm
+        .unwrap_or([biped_sim::pd::DEFAULT_TORQUE_LIMIT_NM; 6])
+}
+
 /// The fields where two tuned files differ in what a walk reads (parameters bit for bit, the
 /// settings), ignoring `obtained` and the stamp.
 pub fn tuned_differences(a: &TunedFile, b: &TunedFile) -> Vec<String> {
@@ -77,7 +83,8 @@ pub fn tuned_differences(a: &TunedFile, b: &TunedFile) -> Vec<String> {
         ),
         ("whole_body_qp", a.whole_body_qp == b.whole_body_qp),
         ("shape_swing_fade", a.shape_swing_fade == b.shape_swing_fade),
-        ("torque_limit_nm", a.torque_limit_nm == b.torque_limit_nm),
+        // Absent means the report's ±100 N·m (`TunedFile::torque_limit_nm`).
+        ("torque_limit_nm", limits(a) == limits(b)),
         (
             "torque_rate_nm_per_ms",
             a.torque_rate_nm_per_ms == b.torque_rate_nm_per_ms,
