@@ -38,7 +38,7 @@ walk-pushes:
     cargo xtask walk --seconds 10 --push-random 24 --push-ns 30
 
 # Regenerate the default walker from its recipe, stage by stage, and compare it bit for bit
-# with fixtures/walk/balanced.json (issue 22; about 20 min on 2 cores)
+# with fixtures/walk/balanced.json (issue 22; about 5 min on 2 cores)
 walk-regenerate recipe="fixtures/walk/recipes/default.json":
     cargo xtask walk --tune --recipe {{recipe}} --out target/recipe
 
