@@ -54,4 +54,21 @@ impl ScenarioError {
             message: message.into(),
         }
     }
+
+    /// The same error with its field under `prefix` (`stages[0]` + `seed` → `stages[0].seed`);
+    /// other errors unchanged.
+    pub fn under(self, prefix: &str) -> Self {
+        match self {
+            ScenarioError::Spec {
+                origin,
+                field,
+                message,
+            } => ScenarioError::Spec {
+                origin,
+                field: format!("{prefix}.{field}"),
+                message,
+            },
+            other => other,
+        }
+    }
 }

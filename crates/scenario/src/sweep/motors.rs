@@ -65,18 +65,7 @@ pub fn validate(m: &MotorsSpec, origin: &str) -> Result<(), ScenarioError> {
             "the co-design loop chooses the motors and walks on their envelopes; leave it out",
         ));
     }
-    crate::walk::validate_sweep_walk(w, origin).map_err(|e| match e {
-        ScenarioError::Spec {
-            origin,
-            field,
-            message,
-        } => ScenarioError::Spec {
-            origin,
-            field: format!("analyses.motors.{field}"),
-            message,
-        },
-        other => other,
-    })
+    crate::walk::validate_sweep_walk(w, origin).map_err(|e| e.under("analyses.motors"))
 }
 
 /// The columns of the analysis, in table order.

@@ -205,18 +205,7 @@ fn check(l: &LoadedRecipe) -> Result<(), ScenarioError> {
         }
         let req = stage_request(l, s, Path::new("start.json"));
         req.validate(&p.display().to_string())
-            .map_err(|e| match e {
-                ScenarioError::Spec {
-                    origin,
-                    field,
-                    message,
-                } => ScenarioError::Spec {
-                    origin,
-                    field: format!("stages[{k}].{field}"),
-                    message,
-                },
-                other => other,
-            })?;
+            .map_err(|e| e.under(&format!("stages[{k}]")))?;
     }
     Ok(())
 }
