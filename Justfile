@@ -57,3 +57,11 @@ sweep:
 # Co-design: per design of legs x trunk mass, the motors its own walk needs (about 1.5 min; docs/sweeps.md)
 sweep-codesign:
     cargo xtask sweep --spec fixtures/sweeps/codesign.json --out target/sweep/codesign
+
+# Issue 22's user robots: tune each committed variant from the default set, then walk it 60 s with 24 pushes of 30 N·s (about 12 min; docs/walking.md)
+tune-variants:
+    for v in trunk_plus15 trunk_minus15 shank_plus5 shank_minus5; do \
+        cargo xtask walk --robot fixtures/robots/$v.json --tune --out target/variants/$v && \
+        cargo xtask walk --robot fixtures/robots/$v.json --params target/variants/$v/balanced.json \
+            --seconds 60 --push-random 24 --push-ns 30 --json > target/variants/$v/check.json || exit 1; \
+    done

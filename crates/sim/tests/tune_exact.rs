@@ -121,3 +121,34 @@ fn the_small_tuning_run_replays_the_result_recorded_before_the_speed_up() {
     );
     assert!(out.steps < every.steps, "{} vs {}", out.steps, every.steps);
 }
+
+/// The noise scenarios (issue 22): one more rollout per seed and particle, judged with the
+/// walk's own band-limited noise. Checked by counting (the rollouts rise by exactly
+/// particles × iterations × seeds), by effect (3° of noise moves the best cost) and by the
+/// neutral case (a zero noise with seeds adds no scenario: the outcome bit for bit).
+#[test]
+fn noise_scenarios_add_one_rollout_per_seed_and_are_judged() {
+    let w = walker();
+    let mut cfg = small(w.params);
+    cfg.particles = 4;
+    cfg.iterations = 2;
+    cfg.window_s = 1.0;
+    let plain = tune(&w, &cfg, |_, _| {}).expect("plain");
+    let mut noisy = cfg.clone();
+    noisy.noise_rad = 3.0_f64.to_radians();
+    noisy.noise_seeds = vec![1, 2];
+    let with = tune(&w, &noisy, |_, _| {}).expect("noisy");
+    assert_eq!(
+        with.evaluations,
+        plain.evaluations + cfg.particles * cfg.iterations * 2,
+        "two noise scenarios per particle and iteration"
+    );
+    assert_ne!(with.cost, plain.cost, "the noise scenarios enter the cost");
+    let mut off = noisy.clone();
+    off.noise_rad = 0.0;
+    let zero = tune(&w, &off, |_, _| {}).expect("zero noise");
+    assert_eq!(
+        zero, plain,
+        "no noise: no scenario, the same outcome bit for bit"
+    );
+}

@@ -89,10 +89,14 @@ pub fn request_motor(req: &WalkRequest) -> Result<Motor, ScenarioError> {
 /// `motor_knee`, `motor_ankle` where given, else `motor`, else [`DEFAULT_MOTOR`].
 pub fn request_motors(req: &WalkRequest) -> Result<[Motor; 6], ScenarioError> {
     let cat = Catalogue::default_catalogue()?;
-    let all = req.motor.as_deref();
-    let hip = catalogue_motor(&cat, "motor_hip", req.motor_hip.as_deref().or(all))?;
-    let knee = catalogue_motor(&cat, "motor_knee", req.motor_knee.as_deref().or(all))?;
-    let ankle = catalogue_motor(&cat, "motor_ankle", req.motor_ankle.as_deref().or(all))?;
+    // The field the name came from: the joint kind's own, else `motor`.
+    let pick = |field: &'static str, own: Option<&'_ str>| match own {
+        Some(_) => catalogue_motor(&cat, field, own),
+        None => catalogue_motor(&cat, "motor", req.motor.as_deref()),
+    };
+    let hip = pick("motor_hip", req.motor_hip.as_deref())?;
+    let knee = pick("motor_knee", req.motor_knee.as_deref())?;
+    let ankle = pick("motor_ankle", req.motor_ankle.as_deref())?;
     Ok([hip.clone(), knee.clone(), ankle.clone(), hip, knee, ankle])
 }
 
@@ -353,6 +357,10 @@ pub fn tune_config(req: &WalkRequest, start: biped_sim::balance::BalanceParams) 
     }
     cfg.pushes_at_mid_stance = req.tune_pushes_mid_stance;
     cfg.push_moments = req.tune_push_moments.unwrap_or(0);
+    if let (Some(d), Some(seeds)) = (req.tune_noise_deg, &req.tune_noise_seeds) {
+        cfg.noise_rad = d.to_radians();
+        cfg.noise_seeds = seeds.clone();
+    }
     if let Some(ws) = &req.tune_weights {
         for (k, v) in ws {
             match TUNE_WEIGHT_NAMES.iter().position(|n| n == k) {
@@ -366,4 +374,29 @@ pub fn tune_config(req: &WalkRequest, start: biped_sim::balance::BalanceParams) 
         cfg.window_s = w;
     }
     cfg
+}
+
+#[cfg(test)]
+mod motor_tests {
+    use super::*;
+
+    /// An unknown motor name is refused naming the field it came from: `motor` when it
+    /// serves every joint, the joint kind's own field when that one is wrong.
+    #[test]
+    fn an_unknown_motor_names_the_field_it_was_given_in() {
+        let field = |r: &WalkRequest| match request_motors(r) {
+            Err(ScenarioError::Spec { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        let mut r = WalkRequest {
+            motor: Some("nosuch".into()),
+            ..WalkRequest::default()
+        };
+        assert_eq!(field(&r), "motor");
+        r.motor = None;
+        r.motor_knee = Some("nosuch".into());
+        assert_eq!(field(&r), "motor_knee");
+        r.motor_knee = Some(DEFAULT_MOTOR.into());
+        assert!(request_motors(&r).is_ok());
+    }
 }

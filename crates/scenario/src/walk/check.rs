@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 47] = [
+    pub const FIELDS: [&'static str; 49] = [
         "schema_version",
         "mode",
         "seconds",
@@ -65,6 +65,8 @@ impl WalkRequest {
         "tune_pushes_n",
         "tune_pushes_mid_stance",
         "tune_push_moments",
+        "tune_noise_deg",
+        "tune_noise_seeds",
         "push_test",
         "push",
         "push_random",
@@ -123,6 +125,8 @@ impl WalkRequest {
             ("tune_pushes_n", self.tune_pushes_n.is_some()),
             ("tune_pushes_mid_stance", self.tune_pushes_mid_stance),
             ("tune_push_moments", self.tune_push_moments.is_some()),
+            ("tune_noise_deg", self.tune_noise_deg.is_some()),
+            ("tune_noise_seeds", self.tune_noise_seeds.is_some()),
             ("push_test", self.push_test),
             ("push", self.push.is_some()),
             ("push_random", self.push_random.is_some()),
@@ -274,7 +278,31 @@ impl WalkRequest {
                 ));
             }
         }
+        self.validate_tune_noise(origin)?;
         self.validate_tune(origin)
+    }
+
+    fn validate_tune_noise(&self, origin: &str) -> Result<(), ScenarioError> {
+        let err = |field: &str, m: String| ScenarioError::spec(origin, field, m);
+        match (self.tune_noise_deg, &self.tune_noise_seeds) {
+            (Some(d), _) if !(d.is_finite() && d > 0.0 && d <= 5.0) => Err(err(
+                "tune_noise_deg",
+                format!("{d}: the noise must be in (0, 5] degrees RMS"),
+            )),
+            (Some(_), None) => Err(err(
+                "tune_noise_deg",
+                "needs `tune_noise_seeds` (one scenario per seed)".into(),
+            )),
+            (None, Some(_)) => Err(err(
+                "tune_noise_seeds",
+                "needs `tune_noise_deg` (the noise of those scenarios)".into(),
+            )),
+            (Some(_), Some(s)) if s.is_empty() || s.len() > 8 => Err(err(
+                "tune_noise_seeds",
+                format!("{} seeds: give 1 to 8", s.len()),
+            )),
+            _ => Ok(()),
+        }
     }
 
     fn validate_pushes(&self, origin: &str) -> Result<(), ScenarioError> {
@@ -355,6 +383,8 @@ impl WalkRequest {
                 ("tune_iterations", self.tune_iterations.is_some()),
                 ("tune_pushes_n", self.tune_pushes_n.is_some()),
                 ("tune_push_moments", self.tune_push_moments.is_some()),
+                ("tune_noise_deg", self.tune_noise_deg.is_some()),
+                ("tune_noise_seeds", self.tune_noise_seeds.is_some()),
             ];
             if let Some((f, _)) = needs.iter().find(|n| n.1) {
                 return Err(err(f, "needs `tune`".into()));

@@ -49,6 +49,8 @@ fn full() -> WalkRequest {
         tune_pushes_n: Some(vec![100.0]),
         tune_pushes_mid_stance: true,
         tune_push_moments: Some(4),
+        tune_noise_deg: Some(0.5),
+        tune_noise_seeds: Some(vec![1, 2]),
         push_test: true,
         push: Some(vec![crate::walk::request::PushSpec {
             force_n: 100.0,
@@ -152,6 +154,29 @@ fn each_rule_names_its_field() {
     assert_eq!(field(&r), "tune_weights");
     r.tune_weights = Some([("speed".to_string(), f64::INFINITY)].into());
     assert_eq!(field(&r), "tune_weights");
+    // The noise scenarios: both fields or neither, a noise in (0, 5]°, 1–8 seeds, and only
+    // with `tune`.
+    let noisy = |deg: Option<f64>, seeds: Option<Vec<u64>>| WalkRequest {
+        tune: true,
+        tune_noise_deg: deg,
+        tune_noise_seeds: seeds,
+        ..WalkRequest::default()
+    };
+    assert!(noisy(Some(0.5), Some(vec![1, 2])).validate("t").is_ok());
+    for (deg, seeds, name) in [
+        (Some(0.5), None, "tune_noise_deg"),
+        (None, Some(vec![1]), "tune_noise_seeds"),
+        (Some(f64::NAN), Some(vec![1]), "tune_noise_deg"),
+        (Some(0.0), Some(vec![1]), "tune_noise_deg"),
+        (Some(6.0), Some(vec![1]), "tune_noise_deg"),
+        (Some(0.5), Some(vec![]), "tune_noise_seeds"),
+        (Some(0.5), Some((0..9).collect()), "tune_noise_seeds"),
+    ] {
+        assert_eq!(field(&noisy(deg, seeds)), name);
+    }
+    let mut untuned = noisy(Some(0.5), Some(vec![1]));
+    untuned.tune = false;
+    assert_eq!(field(&untuned), "tune_noise_deg");
 }
 
 #[test]

@@ -318,6 +318,14 @@ pub struct WalkRequest {
     /// (1–24; `TuneConfig::push_moments`) instead of at one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_push_moments: Option<usize>,
+    /// With `tune`: the joint-angle noise of the noise scenarios, degrees RMS, in (0, 5]
+    /// (needs `tune_noise_seeds`; `TuneConfig::noise_rad`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_noise_deg: Option<f64>,
+    /// With `tune`: one scenario per seed (at most 8), the start walked with
+    /// `tune_noise_deg` of joint-angle noise of that seed (`TuneConfig::noise_seeds`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_noise_seeds: Option<Vec<u64>>,
     /// Also find the largest 0.1 s pushes survived at mid-stance, both ways.
     #[serde(default, skip_serializing_if = "is_false")]
     pub push_test: bool,

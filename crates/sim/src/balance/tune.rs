@@ -39,7 +39,7 @@ use crate::balance::run::{Quiet, RunOptions};
 use crate::balance::walk::run_balanced_with;
 use crate::error::SimError;
 use crate::plant::Workspace;
-use cost::{Evaluator, bound_applies, cost_of_run, mean_bound};
+use cost::{Evaluator, Scenario, bound_applies, cost_of_run, mean_bound};
 
 /// Settings of a tuning run.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,6 +76,12 @@ pub struct TuneConfig {
     /// Which parameters the swarm moves (in [`crate::balance::PARAM_NAMES`] order; the
     /// others stay at `start`). Empty: all.
     pub free: Vec<bool>,
+    /// Joint-angle sensor noise of the noise scenarios, rad RMS (the walk's band-limited
+    /// noise, `RunOptions::noise_rad`); used only with `noise_seeds`.
+    pub noise_rad: f64,
+    /// One more scenario per seed (issue 22): the start snapshot walked with `noise_rad` of
+    /// joint-angle noise of that seed, so that the swarm judges noise tolerance. Empty: none.
+    pub noise_seeds: Vec<u64>,
 }
 
 impl TuneConfig {
@@ -100,6 +106,8 @@ impl TuneConfig {
             push_moments: 0,
             variant: biped_pso::Variant::Constriction,
             free: Vec::new(),
+            noise_rad: 0.0,
+            noise_seeds: Vec::new(),
         }
     }
 }
@@ -251,11 +259,11 @@ fn tune_on_with<F: FnMut(usize, f64)>(
             snaps.push(r.last);
         }
     }
-    // Scenarios (walker, start state, push): each snapshot unpushed, the last snapshot with
-    // each push, and every other walker from its own start.
+    // Scenarios (walker, start state, push, noise seed): each snapshot unpushed, the last
+    // snapshot with each push, every other walker from its own start, then the start with
+    // each noise seed.
     let walkers: Vec<&Walker> = std::iter::once(walker).chain(others.iter()).collect();
-    let mut scen: Vec<(usize, WalkerState, Option<f64>)> =
-        snaps.iter().map(|s| (0, *s, None)).collect();
+    let mut scen: Vec<Scenario> = snaps.iter().map(|s| (0, *s, None, None)).collect();
     let push_snap = if cfg.pushes_at_mid_stance {
         let proto = crate::balance::push::PushProtocol {
             after_s: first.dyn_state.t + cfg.window_s,
@@ -272,11 +280,16 @@ fn tune_on_with<F: FnMut(usize, f64)>(
     };
     for snap in &push_snaps {
         for &f in &cfg.pushes_n {
-            scen.push((0, *snap, Some(f)));
+            scen.push((0, *snap, Some(f), None));
         }
     }
     for (k, w) in others.iter().enumerate() {
-        scen.push((k + 1, w.initial_state(cfg.phase0), None));
+        scen.push((k + 1, w.initial_state(cfg.phase0), None, None));
+    }
+    if cfg.noise_rad > 0.0 {
+        for &seed in &cfg.noise_seeds {
+            scen.push((0, first, None, Some(seed)));
+        }
     }
     let cut = cut
         && bound_applies(walker, &cfg.weights, &cfg.extra_weights)

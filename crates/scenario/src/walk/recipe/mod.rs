@@ -79,6 +79,12 @@ pub struct RecipeStage {
     /// The pushes at this many moments spread over one stride.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_push_moments: Option<usize>,
+    /// The noise scenarios' joint-angle noise, degrees RMS (with `tune_noise_seeds`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_noise_deg: Option<f64>,
+    /// One noise scenario per seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_noise_seeds: Option<Vec<u64>>,
 }
 
 /// A recipe file (module header).
@@ -176,6 +182,8 @@ fn check(l: &LoadedRecipe) -> Result<(), ScenarioError> {
         ("tune_pushes_n", q.tune_pushes_n.is_some()),
         ("tune_pushes_mid_stance", q.tune_pushes_mid_stance),
         ("tune_push_moments", q.tune_push_moments.is_some()),
+        ("tune_noise_deg", q.tune_noise_deg.is_some()),
+        ("tune_noise_seeds", q.tune_noise_seeds.is_some()),
         ("plan_stride", q.plan_stride),
         ("replan", q.replan),
     ] {
@@ -240,5 +248,7 @@ pub(crate) fn stage_request(l: &LoadedRecipe, s: &RecipeStage, from: &Path) -> W
     req.tune_pushes_n = s.tune_pushes_n.clone();
     req.tune_pushes_mid_stance = s.tune_pushes_mid_stance;
     req.tune_push_moments = s.tune_push_moments;
+    req.tune_noise_deg = s.tune_noise_deg;
+    req.tune_noise_seeds = s.tune_noise_seeds.clone();
     req
 }

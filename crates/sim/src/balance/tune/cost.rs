@@ -136,10 +136,14 @@ pub(crate) fn mean_bound(parts: &[f64]) -> f64 {
     parts.iter().sum::<f64>() / parts.len() as f64
 }
 
+/// One scenario of a particle: the walker (index), the start state, a push (N, 0.1 s at
+/// the start) and a joint-angle noise seed (with `TuneConfig::noise_rad`).
+pub(crate) type Scenario = (usize, WalkerState, Option<f64>, Option<u64>);
+
 /// The rollouts of one iteration: every walker, scenario and the settings.
 pub(crate) struct Evaluator<'a> {
     pub(crate) walkers: &'a [&'a Walker],
-    pub(crate) scen: &'a [(usize, WalkerState, Option<f64>)],
+    pub(crate) scen: &'a [Scenario],
     pub(crate) cfg: &'a TuneConfig,
 }
 
@@ -158,7 +162,7 @@ impl Evaluator<'_> {
         k: usize,
         stop_if: Option<(&mut [f64], f64)>,
     ) -> (Option<f64>, u64) {
-        let (wi, start, push) = &self.scen[k];
+        let (wi, start, push, noise) = &self.scen[k];
         let walker = self.walkers[*wi];
         let window_s = self.cfg.window_s;
         let (weights, extra) = (&self.cfg.weights, &self.cfg.extra_weights);
@@ -169,6 +173,10 @@ impl Evaluator<'_> {
             duration_s: 0.1,
             force_n: f,
         });
+        if let Some(seed) = noise {
+            opts.noise_rad = self.cfg.noise_rad;
+            opts.seed = *seed;
+        }
         let n_max = ((window_s / walker.plant.dt()).round() as u64).max(1);
         let (r, stopped) = match stop_if {
             None => run_balanced_until(walker, params, ws, start, &opts, &mut Quiet, 0, |_| false),
