@@ -24,11 +24,8 @@ fn committed() -> BalanceParams {
 fn committed_settings() -> BalanceSettings {
     let f = biped_sim::balance::parse_tuned(biped_sim::balance::BALANCED_JSON, "balanced.json")
         .expect("the committed set");
-    BalanceSettings {
-        torque_rate_nm_per_ms: f.torque_rate_nm_per_ms,
-        step_timing: f.step_timing,
-        ..BalanceSettings::default()
-    }
+    let robot = biped_model::Robot::default_robot().expect("robot");
+    f.settings_over(BalanceSettings::default(), &robot)
 }
 
 fn walker(p: BalanceParams) -> Walker {

@@ -16,11 +16,7 @@ fn walker() -> Walker {
     let robot = biped_model::Robot::default_robot().expect("robot");
     let f = biped_sim::balance::parse_tuned(biped_sim::balance::BALANCED_JSON, "balanced.json")
         .expect("the committed set");
-    let settings = BalanceSettings {
-        torque_rate_nm_per_ms: f.torque_rate_nm_per_ms,
-        step_timing: f.step_timing,
-        ..BalanceSettings::for_robot(&robot)
-    };
+    let settings = f.settings_over(BalanceSettings::for_robot(&robot), &robot);
     balanced_walker(
         &robot,
         GroundChoice::RubberSole,

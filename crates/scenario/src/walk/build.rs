@@ -220,17 +220,14 @@ pub fn build_walker(
             COMMITTED_SOURCE.to_string(),
         ),
     };
-    let mut wbc = f.whole_body_qp;
-    settings.shape_swing_fade = f.shape_swing_fade;
-    settings.torque_rate_nm_per_ms = f.torque_rate_nm_per_ms;
-    settings.step_timing = f.step_timing;
-    if let (None, None, Some(l)) = (
-        &req.torque_limit_nm,
-        &robot.torque_limits_nm,
-        f.torque_limit_nm,
-    ) {
-        settings.torque_limit_nm = l;
+    // The file's settings (`TunedFile::settings_over`); the request's limits win over the
+    // file's, and its other fields over the file's below.
+    let asked_limits = settings.torque_limit_nm;
+    settings = f.settings_over(settings, &robot);
+    if req.torque_limit_nm.is_some() {
+        settings.torque_limit_nm = asked_limits;
     }
+    let mut wbc = settings.whole_body_qp;
     let tracked = match &f.plan {
         Some(rel) if req.params.is_some() => {
             let path = dir.join(rel);

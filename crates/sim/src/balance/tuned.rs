@@ -136,6 +136,32 @@ pub fn read_plan_file(path: &Path) -> Result<StridePlan, SimError> {
     StridePlan::from_file(&f).map_err(|e| bad(&origin, e.to_string()))
 }
 
+impl TunedFile {
+    /// The settings a walk of this file runs with on `robot`, over `base`: the file's
+    /// planned-force share, QP settings and swing fade; its torque-rate bound and step
+    /// timing, else `base`'s; its torque limits where the robot file has none (else
+    /// `base`'s, e.g. [`BalanceSettings::for_robot`]'s). The one place this precedence lives
+    /// (the CLI's request builder, [`tuned_walker`] and the tests read it here).
+    pub fn settings_over(
+        &self,
+        base: BalanceSettings,
+        robot: &biped_model::Robot,
+    ) -> BalanceSettings {
+        let mut settings = BalanceSettings {
+            planned_force_share: self.planned_force_share,
+            whole_body_qp: self.whole_body_qp,
+            shape_swing_fade: self.shape_swing_fade,
+            torque_rate_nm_per_ms: self.torque_rate_nm_per_ms.or(base.torque_rate_nm_per_ms),
+            step_timing: self.step_timing.or(base.step_timing),
+            ..base
+        };
+        if let (None, Some(l)) = (&robot.torque_limits_nm, self.torque_limit_nm) {
+            settings.torque_limit_nm = l;
+        }
+        settings
+    }
+}
+
 /// The walker that replays `file` (read from `dir`, where its plan lies) on `robot`: its
 /// parameters, planned-force share, QP settings and swing fade over `base`, tracking its
 /// plan. The torque limits: the robot file's where it has them (`base` carries them, e.g.
@@ -150,17 +176,7 @@ pub fn tuned_walker(
     dir: &Path,
     base: BalanceSettings,
 ) -> Result<Walker, SimError> {
-    let mut settings = BalanceSettings {
-        planned_force_share: file.planned_force_share,
-        whole_body_qp: file.whole_body_qp,
-        shape_swing_fade: file.shape_swing_fade,
-        torque_rate_nm_per_ms: file.torque_rate_nm_per_ms.or(base.torque_rate_nm_per_ms),
-        step_timing: file.step_timing.or(base.step_timing),
-        ..base
-    };
-    if let (None, Some(l)) = (&robot.torque_limits_nm, file.torque_limit_nm) {
-        settings.torque_limit_nm = l;
-    }
+    let settings = file.settings_over(base, robot);
     let walker = balanced_walker(robot, ground, slope_rad, file.params, settings)?;
     let Some(rel) = &file.plan else {
         return Ok(walker);
@@ -301,5 +317,40 @@ mod tests {
         v["torque_limit_nm"] = serde_json::json!([120.0, -1.0, 90.0, 120.0, 110.0, 90.0]);
         let e = parse_tuned(&v.to_string(), "set.json").expect_err("negative");
         assert!(e.to_string().contains("set.json"), "{e}");
+    }
+
+    /// The precedence of [`TunedFile::settings_over`], case by case: the file's rate and
+    /// timing over the base's, the base's where the file has none; the file's limits only
+    /// where the robot file has none.
+    #[test]
+    fn a_files_settings_take_precedence_as_documented() {
+        let mut f = parse_tuned(crate::balance::summary::BALANCED_JSON, "balanced.json")
+            .expect("committed set");
+        let robot = biped_model::Robot::default_robot().expect("robot");
+        let base = BalanceSettings {
+            torque_rate_nm_per_ms: Some(50.0),
+            torque_limit_nm: [90.0; 6],
+            ..BalanceSettings::default()
+        };
+        f.torque_limit_nm = Some([110.0; 6]);
+        let s = f.settings_over(base.clone(), &robot);
+        assert_eq!(s.torque_rate_nm_per_ms, Some(20.0), "the file's bound");
+        assert_eq!(
+            s.torque_limit_nm, [110.0; 6],
+            "the robot has none: the file's"
+        );
+        f.torque_rate_nm_per_ms = None;
+        assert_eq!(
+            f.settings_over(base.clone(), &robot).torque_rate_nm_per_ms,
+            Some(50.0),
+            "no bound in the file: the base's"
+        );
+        let mut limited = robot.clone();
+        limited.torque_limits_nm = Some(robot.torque_limits_or_report());
+        assert_eq!(
+            f.settings_over(base, &limited).torque_limit_nm,
+            [90.0; 6],
+            "the robot file's own limits (carried by the base) win"
+        );
     }
 }
