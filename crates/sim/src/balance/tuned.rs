@@ -333,7 +333,7 @@ mod tests {
             ..BalanceSettings::default()
         };
         f.torque_limit_nm = Some([110.0; 6]);
-        let s = f.settings_over(base.clone(), &robot);
+        let s = f.settings_over(base, &robot);
         assert_eq!(s.torque_rate_nm_per_ms, Some(20.0), "the file's bound");
         assert_eq!(
             s.torque_limit_nm, [110.0; 6],
@@ -341,7 +341,7 @@ mod tests {
         );
         f.torque_rate_nm_per_ms = None;
         assert_eq!(
-            f.settings_over(base.clone(), &robot).torque_rate_nm_per_ms,
+            f.settings_over(base, &robot).torque_rate_nm_per_ms,
             Some(50.0),
             "no bound in the file: the base's"
         );
