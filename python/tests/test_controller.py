@@ -88,6 +88,18 @@ def test_a_bad_sensors_dict_names_the_key():
     bad = dict(s, imu_acc=np.array([1j, 2.0]))
     with pytest.raises(ValueError, match="imu_acc"):
         ctrl.reset(bad)
+    # Six values in the wrong shape are no list of six joint angles.
+    bad = dict(s, joint_q=np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="joint_q"):
+        ctrl.reset(bad)
+    bad = dict(s, joint_q=[[0.0] * 3, [0.0] * 3])
+    with pytest.raises(ValueError, match="joint_q"):
+        ctrl.reset(bad)
+    # The time must not go backwards between cycles.
+    ctrl.reset(dict(s, t=1.0))
+    ctrl.step(dict(s, t=1.0001))
+    with pytest.raises(ValueError, match="backwards"):
+        ctrl.step(dict(s, t=0.5))
 
 
 def test_plant_arguments_are_checked():

@@ -58,7 +58,10 @@ fn fill(
         }
     } else {
         let a = crate::real_array(&obj, &format!("sensors[{key:?}]"))?;
-        if a.data.len() != n {
+        // The documented shape only: (n,), or (2, 2) for the feet's forces — a (2, 3) array
+        // of six values is no list of six joint angles.
+        let shape_ok = a.shape == [n] || (n == 4 && a.shape == [2, 2]);
+        if !shape_ok {
             return Err(value_error(format!(
                 "sensors[{key:?}]: expected {shape}, got shape {:?}",
                 a.shape

@@ -143,6 +143,14 @@ fn the_controller_refuses_a_step_before_reset_and_a_non_finite_reading() {
     let e = c.step(&bad).expect_err("inf");
     assert!(e.to_string().contains("sensors.foot_cop"), "{e}");
     assert_eq!(c.rate_hz(), 10_000.0);
+    // Time: a reading at the reset's time is taken, an older one refused, naming `t`.
+    let mut later = s;
+    later.t = 1.0;
+    c.reset(&later).expect("reset at 1 s");
+    c.step(&later).expect("the same time");
+    let e = c.step(&s).expect_err("back to 0 s");
+    assert!(e.to_string().contains("sensors.t"), "{e}");
+    assert!(e.to_string().contains("backwards"), "{e}");
 }
 
 #[test]

@@ -60,7 +60,8 @@ impl Controller {
     }
 
     /// One control cycle: the torques (hip, knee, ankle right, then left), N·m, to hold until
-    /// the next cycle. Refused before [`Self::reset`] and on a non-finite reading.
+    /// the next cycle. Refused before [`Self::reset`], on a non-finite reading and on a
+    /// reading older than the last one.
     pub fn step(&mut self, s: &Sensors) -> Result<[f64; NJOINT], SimError> {
         self.step_info(s).map(|i| i.alloc.tau)
     }
@@ -74,6 +75,16 @@ impl Controller {
                 message: "stepped before reset: call reset(sensors) with the first reading".into(),
             });
         };
+        if s.t < mem.dyn_state.t {
+            return Err(SimError::BadSetting {
+                field: "sensors.t".into(),
+                message: format!(
+                    "{} s is before the last reading's {} s: the time must not go backwards \
+                     (reset for a new walk)",
+                    s.t, mem.dyn_state.t
+                ),
+            });
+        }
         let w = &self.walker;
         let view = self.estimator.update(&w.plant.model, &w.plant.contact, s);
         let p = w.params;
