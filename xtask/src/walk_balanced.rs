@@ -169,17 +169,26 @@ pub fn run(args: &Args, req: &WalkRequest, file: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
+/// A number of the summary with `digits` decimals and its unit, or "—" where the walk has
+/// none (a fall before the settling time has no speed or stride).
+fn shown(v: &Value, digits: usize, unit: &str) -> String {
+    match v.as_f64() {
+        Some(x) => format!("{x:.digits$} {unit}"),
+        None => "—".into(),
+    }
+}
+
 fn print_line(b: &FreeWalk, s: &Value) {
     println!(
-        "balanced mode: {}; {:.2} m, speed {} m/s, stride {} s; wall {:.3} s",
+        "balanced mode: {}; {:.2} m, speed {}, stride {}; wall {:.3} s",
         match (&b.run.fall, &b.run.diverged) {
             (Some((t, r)), _) => format!("fell at {t:.2} s ({})", r.describe()),
             (None, Some((t, why))) => format!("stopped at {t:.2} s: {why}"),
             (None, None) => "walked without falling".into(),
         },
         b.run.distance_m(),
-        s["mean_speed_mps"],
-        s["stride_time_s"],
+        shown(&s["mean_speed_mps"], 3, "m/s"),
+        shown(&s["stride_time_s"], 3, "s"),
         b.wall_s
     );
     println!("RMS tracking error (deg): {}", s["rms_deg"]);
