@@ -35,7 +35,7 @@ optional):
 
     python tools/mujoco_walk.py [--seconds 10] [--push F@T[:D]]... [--out DIR] [--json]
         [--compare] [--push-scan [N]] [--scan-impulse 30] [--jobs 2]
-        [--robot FILE] [--params FILE] [--mjcf FILE] [--record-every 10]
+        [--robot FILE] [--params FILE] [--mjcf FILE] [--record-every 10] [--joint-stops]
         [--contact-solref "TAU ZETA"] [--friction-solref "TAU ZETA"] [--contact-solimp "D0 D1 W M P"]
 
 `--push F@T[:D]`: a force of F N (+ forward) on the trunk at its COM (`data.xfrc_applied`) from T
@@ -46,6 +46,9 @@ after the push's end; in both simulators with --compare (ours needs `biped.Plant
 `--contact-solref`, `--friction-solref "TAU ZETA"`, `--contact-solimp "DMIN DMAX WIDTH MID POWER"`:
 diagnostics, not the exported model: the exported sphere-floor `<pair>`s with their `solref` /
 `solreffriction` / `solimp` replaced.
+`--joint-stops`: our plant (`--compare`, and `walk()`) with the leg joints' stops at the robot's ranges, as
+the exported MJCF limits them (`biped.Plant(joint_stops=True)`, `walk --joint-stops`): both simulators then
+simulate the same robot. Off by default (the committed sets were tuned without the stops).
 `--out DIR`: the series (CSV), the summary (JSON), the table (Markdown) and the figures (PNG).
 
 Bad input (a malformed --push, a negative or zero duration, --seconds outside (0, 3600], any
@@ -298,8 +301,10 @@ class OurPlant:
 
     name = "ours"
 
-    def __init__(self, biped, robot, params, standing_hip_m):
-        self.p = biped.Plant(robot=robot, params=params)
+    def __init__(self, biped, robot, params, standing_hip_m, joint_stops=False):
+        # The joint stops only where asked: a wheel without them builds the plant as before.
+        stops = {"joint_stops": True} if joint_stops else {}
+        self.p = biped.Plant(robot=robot, params=params, **stops)
         self.standing_hip_m = standing_hip_m
         self.has_push = "push" in (inspect.signature(self.p.step).parameters if _has_sig(self.p.step) else {})
         self.reset()
@@ -678,7 +683,7 @@ def make_pair(cfg, sim):
     robot = biped.Robot.load(cfg["robot"]) if cfg["robot"] else None
     ctrl = biped.Controller(robot=robot, params=cfg["params"])
     if sim == "ours":
-        return OurPlant(biped, robot, cfg["params"], cfg["standing_hip_m"]), ctrl
+        return OurPlant(biped, robot, cfg["params"], cfg["standing_hip_m"], cfg["joint_stops"]), ctrl
     import mujoco
 
     return MujocoPlant(mujoco, cfg["xml"], cfg["q0"], cfg["qd0"], cfg["standing_hip_m"]), ctrl
@@ -748,6 +753,8 @@ def main(argv=None):
     ap.add_argument("--contact-solref", metavar='"TAU ZETA"', help="diagnostic: the sphere-floor pairs' solref (normal) replaced")
     ap.add_argument("--contact-solimp", metavar='"DMIN DMAX WIDTH MID POWER"', help="diagnostic: the sphere-floor pairs' solimp replaced")
     ap.add_argument("--record-every", type=int, default=10, metavar="STEPS")
+    ap.add_argument("--joint-stops", action="store_true",
+                    help="with --compare: our plant with the leg joints' stops, as the MJCF limits them")
     a = ap.parse_args(argv)
     try:
         pushes = [parse_push(p) for p in a.push]
@@ -787,7 +794,8 @@ def main(argv=None):
         start.reset()
         q0, qd0 = start.state()
         standing = float((robot or biped.Robot.default()).standing_configuration()[1])
-        cfg = {"robot": a.robot, "params": a.params, "xml": xml, "q0": q0, "qd0": qd0, "standing_hip_m": standing}
+        cfg = {"robot": a.robot, "params": a.params, "xml": xml, "q0": q0, "qd0": qd0, "standing_hip_m": standing,
+               "joint_stops": a.joint_stops}
         if a.compare and pushes and not OurPlant(biped, robot, a.params, standing).has_push:
             raise Bad("--push with --compare: biped.Plant.step(tau) of this biped wheel takes no push")
         ref = Reference(biped, robot, a.params)
@@ -811,7 +819,8 @@ def main(argv=None):
                   f"{s['distance_m']:.3f} m, mean speed after 2 s {fmt(s['mean_speed_mps'])} m/s, stride {fmt(s['stride_time_s'])} s "
                   f"({res['steps']} steps, {res['wall_s']:.1f} s wall)", file=sys.stderr)
         if a.compare:
-            w = biped.walk(seconds=a.seconds, estimator="sensors", robot=robot, params=a.params).summary
+            stops = {"joint_stops": True} if a.joint_stops else {}
+            w = biped.walk(seconds=a.seconds, estimator="sensors", robot=robot, params=a.params, **stops).summary
             summaries["walk()"] = {
                 "fell": w["fell"], "fall_time_s": w["fall_time_s"], "distance_m": w["distance_m"],
                 "mean_speed_mps": w["mean_speed_mps"], "stride_time_s": w["stride_time_s"],

@@ -43,6 +43,16 @@ def test_the_loop_with_noise_and_delay_matches_too():
     assert plant.distance_m == w["distance_m"]
 
 
+def test_the_loop_with_joint_stops_is_walk_with_them():
+    # Plant(joint_stops=True) simulates the robot the MJCF exports (limits active): the same
+    # loop as walk(joint_stops=True), to the last digit, and not the unlimited plant's walk.
+    plant = run_loop(1.0, joint_stops=True)
+    w = biped.walk(seconds=1.0, estimator="sensors", joint_stops=True).summary
+    assert plant.distance_m == w["distance_m"]
+    free = biped.walk(seconds=1.0, estimator="sensors").summary
+    assert w["distance_m"] != free["distance_m"]
+
+
 def test_the_controller_reports_its_rate_and_estimate():
     ctrl = biped.Controller()
     assert ctrl.rate_hz == 10000.0

@@ -155,13 +155,20 @@ fn sensors_dict<'py>(py: Python<'py>, s: &Sensors) -> PyResult<Bound<'py, PyDict
 }
 
 /// The walker of a robot and a tuned-parameter file, by the CLI's own builder.
-fn walker_of(robot: Option<&Robot>, params: Option<std::path::PathBuf>) -> PyResult<Walker> {
+/// `joint_stops`: the plant's joint stops (the robot's ranges, as the exported MJCF limits
+/// them; `walk --joint-stops`).
+fn walker_of(
+    robot: Option<&Robot>,
+    params: Option<std::path::PathBuf>,
+    joint_stops: bool,
+) -> PyResult<Walker> {
     if let Some(p) = &params {
         crate::args::readable_file(p, "params")?;
     }
     let req = WalkRequest {
         robot: robot.map(|r| RobotSource::Inline(Box::new(r.robot.clone()))),
         params,
+        joint_stops,
         ..WalkRequest::default()
     };
     build_walker(&req, &mut Silent)
@@ -183,7 +190,7 @@ impl Controller {
     #[pyo3(signature = (robot = None, params = None))]
     fn new(robot: Option<&Robot>, params: Option<std::path::PathBuf>) -> PyResult<Self> {
         Ok(Controller {
-            inner: SimController::new(&walker_of(robot, params)?, 0.2),
+            inner: SimController::new(&walker_of(robot, params, false)?, 0.2),
         })
     }
 
@@ -227,7 +234,8 @@ impl Controller {
 }
 
 /// Our simulator with the controller's sensor model: `Plant(robot=None, params=None,
-/// noise_deg=0.0, delay_ms=0.0, seed=1)`; `reset()` puts the robot in the walker's start
+/// noise_deg=0.0, delay_ms=0.0, seed=1, joint_stops=False)` (`joint_stops`: the leg joints
+/// limited to the robot's ranges, as the exported MJCF limits them); `reset()` puts the robot in the walker's start
 /// pose, `sensors()` reads the sensors once per step, `step(tau)` advances 0.1 ms with the
 /// torques held. Fed by `biped.Controller`, the loop is the one of `walk(estimator="sensors")`.
 #[pyclass(module = "biped")]
@@ -245,13 +253,14 @@ pub struct Plant {
 #[pymethods]
 impl Plant {
     #[new]
-    #[pyo3(signature = (robot = None, params = None, noise_deg = 0.0, delay_ms = 0.0, seed = 1))]
+    #[pyo3(signature = (robot = None, params = None, noise_deg = 0.0, delay_ms = 0.0, seed = 1, joint_stops = false))]
     fn new(
         robot: Option<&Robot>,
         params: Option<std::path::PathBuf>,
         noise_deg: f64,
         delay_ms: f64,
         seed: u64,
+        joint_stops: bool,
     ) -> PyResult<Self> {
         crate::args::finite("noise_deg", noise_deg)?;
         crate::args::finite("delay_ms", delay_ms)?;
@@ -260,7 +269,7 @@ impl Plant {
                 "noise_deg={noise_deg}, delay_ms={delay_ms}: each must be in [0, 10]"
             )));
         }
-        let walker = walker_of(robot, params)?;
+        let walker = walker_of(robot, params, joint_stops)?;
         let start = walker.initial_state(0.2);
         let delay = (delay_ms * 1e-3 / walker.plant.dt()).round() as usize;
         Ok(Plant {

@@ -135,6 +135,7 @@ class Plant:
         noise_deg: float = 0.0,
         delay_ms: float = 0.0,
         seed: int = 1,
+        joint_stops: bool = False,
     ) -> "Plant": ...
     def reset(self) -> None:
         """Back to the start pose, t = 0."""
