@@ -8,10 +8,7 @@
 mod common;
 
 use approx::assert_relative_eq;
-use biped_dyn::{
-    Data, Integrator, Method, Model, NQ, NoForce, State, compute_terms, kinematics, kinetic_energy,
-    mass_matrix_body_sum, potential_energy, run,
-};
+use biped_dyn::{Data, Model, NQ, compute_terms, kinetic_energy, mass_matrix_body_sum};
 use biped_model::{JointArmature, Robot};
 use common::*;
 
@@ -109,21 +106,8 @@ fn body_sum_and_energy_include_the_rotor() {
 fn rk4_conserves_energy_with_armature_in_free_flight() {
     let (_, model, mut data) = with_armature();
     let mut r = rng(34);
-    let q0 = random_q(&mut r);
-    let qd0 = random_qd(&mut r);
-    compute_terms(&model, &mut data, &q0, &qd0);
-    let e0 = kinetic_energy(&model, &data) + potential_energy(&model, &data);
-    let scale = kinetic_energy(&model, &data) + potential_energy(&model, &data).abs();
-    let integ = Integrator::new(Method::Rk4, 1e-4).unwrap();
-    let mut s = State {
-        t: 0.0,
-        q: q0,
-        qd: qd0,
-    };
-    run(&model, &mut data, &integ, &mut s, 10_000, &mut NoForce).unwrap();
-    kinematics(&model, &mut data, &s.q, &s.qd);
-    let e1 = kinetic_energy(&model, &data) + potential_energy(&model, &data);
-    let drift = (e1 - e0).abs() / scale;
+    let (q0, qd0) = (random_q(&mut r), random_qd(&mut r));
+    let (_, drift) = rk4_free_flight_1s(&model, &mut data, q0, qd0);
     // The same bound as without armature (free_flight.rs): RK4's O(h⁴) over 1 s.
     assert!(drift < 1e-8, "energy drift {drift}");
 }

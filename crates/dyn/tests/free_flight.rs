@@ -9,8 +9,7 @@ mod common;
 use approx::assert_relative_eq;
 use biped_dyn::{
     Integrator, Method, NB, NQ, NoForce, State, angular_momentum_about_com, center_of_mass,
-    compute_terms, forward_dynamics, kinematics, kinetic_energy, linear_momentum, potential_energy,
-    run,
+    compute_terms, forward_dynamics, linear_momentum, run,
 };
 use common::*;
 
@@ -46,22 +45,11 @@ fn rk4_conserves_energy_and_momenta_in_free_flight() {
     let q0 = random_q(&mut r);
     let qd0 = random_qd(&mut r);
     compute_terms(&model, &mut data, &q0, &qd0);
-    let e0 = kinetic_energy(&model, &data) + potential_energy(&model, &data);
-    let scale = kinetic_energy(&model, &data) + potential_energy(&model, &data).abs();
     let h0 = angular_momentum_about_com(&model, &data);
     let c0 = center_of_mass(&model, &data);
     let p0 = linear_momentum(&model, &data);
-    let integ = Integrator::new(Method::Rk4, 1e-4).unwrap();
-    let mut s = State {
-        t: 0.0,
-        q: q0,
-        qd: qd0,
-    };
-    run(&model, &mut data, &integ, &mut s, 10_000, &mut NoForce).unwrap();
+    let (s, drift) = rk4_free_flight_1s(&model, &mut data, q0, qd0);
     assert_relative_eq!(s.t, 1.0, epsilon = 1e-9);
-    kinematics(&model, &mut data, &s.q, &s.qd);
-    let e1 = kinetic_energy(&model, &data) + potential_energy(&model, &data);
-    let drift = (e1 - e0).abs() / scale;
     println!("RK4 1 s, dt 1e-4: relative energy drift {drift:.2e}");
     assert!(drift < 1e-8, "energy drift {drift}");
     let h1 = angular_momentum_about_com(&model, &data);

@@ -71,3 +71,33 @@ pub fn d_times(data: &Data, v: &[f64; NQ]) -> [f64; NQ] {
     }
     out
 }
+
+/// T + V at the state `data` holds (report eq. 3.4, 3.6).
+pub fn energy(model: &Model, data: &Data) -> f64 {
+    biped_dyn::kinetic_energy(model, data) + biped_dyn::potential_energy(model, data)
+}
+
+/// One second of free flight from (q0, q̇0) by RK4 at h = 1e-4 (no force but gravity): the
+/// state reached, and the relative energy drift |E₁ − E₀| / (T₀ + |V₀|). `data` is left at
+/// the final state's kinematics.
+pub fn rk4_free_flight_1s(
+    model: &Model,
+    data: &mut Data,
+    q0: [f64; NQ],
+    qd0: [f64; NQ],
+) -> (biped_dyn::State, f64) {
+    use biped_dyn::{Integrator, Method, NoForce, State, compute_terms, kinematics, run};
+    compute_terms(model, data, &q0, &qd0);
+    let e0 = energy(model, data);
+    let scale =
+        biped_dyn::kinetic_energy(model, data) + biped_dyn::potential_energy(model, data).abs();
+    let integ = Integrator::new(Method::Rk4, 1e-4).expect("RK4 at 1e-4 s");
+    let mut s = State {
+        t: 0.0,
+        q: q0,
+        qd: qd0,
+    };
+    run(model, data, &integ, &mut s, 10_000, &mut NoForce).expect("free flight");
+    kinematics(model, data, &s.q, &s.qd);
+    (s, (energy(model, data) - e0).abs() / scale)
+}
