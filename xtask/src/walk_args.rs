@@ -140,6 +140,11 @@ pub struct Args {
     /// [default: the --params file's, else none]
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub step_timing: Option<String>,
+    /// The unloaded stance: `LOAD_N[:MIN_S]` — with the stance foot's load below LOAD_N for
+    /// MIN_S (default 0), the stance hip is tracked and the trunk pitch left free
+    /// (computed torque) [default: the --params file's, else none]
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub flight: Option<String>,
     /// Fade the reshaping of these joint kinds over the swing: `hip,knee,ankle` (any) or `none`.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub shape_swing_fade: Option<String>,
@@ -234,6 +239,27 @@ fn parse_step_timing(text: &str) -> Result<biped_sim::balance::params::StepTimin
         gain_per_m: num(0, 0.0)?,
         max_rate: num(1, 2.0)?,
         deadband_m: num(2, 0.1)?,
+    })
+}
+
+/// `--flight LOAD_N[:MIN_S]`.
+fn parse_flight(text: &str) -> Result<biped_sim::balance::flight::Flight> {
+    let usage = "expected LOAD_N[:MIN_S], e.g. 10 or 10:0.02";
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    if parts.len() > 2 || parts[0].is_empty() {
+        return Err(bad(format!("--flight {text:?}: {usage}")));
+    }
+    let num = |i: usize| -> Result<f64> {
+        match parts.get(i) {
+            None => Ok(0.0),
+            Some(s) => s
+                .parse::<f64>()
+                .map_err(|_| bad(format!("--flight {text:?}: {s:?} is not a number; {usage}"))),
+        }
+    };
+    Ok(biped_sim::balance::flight::Flight {
+        load_n: num(0)?,
+        min_s: num(1)?,
     })
 }
 
@@ -347,6 +373,7 @@ impl Args {
                 .as_deref()
                 .map(parse_step_timing)
                 .transpose()?,
+            flight: self.flight.as_deref().map(parse_flight).transpose()?,
             shape_swing_fade: self
                 .shape_swing_fade
                 .as_deref()

@@ -1,4 +1,5 @@
-//! Issue 22 from the command line: the torque-rate bound and the step timing as flags (the
+//! Issue 22 from the command line: the torque-rate bound, the step timing and the
+//! unloaded-stance rule as flags (the
 //! JSON says what ran and the largest 1 ms torque change stays within the bound), and
 //! `walk --tune --recipe` with its bad inputs → one line on stderr and exit code 2.
 
@@ -15,6 +16,8 @@ fn the_torque_rate_bound_holds_in_the_json_and_the_settings_are_reported() {
         "20",
         "--step-timing",
         "8:2:0.1",
+        "--flight",
+        "10:0.01",
         "--json",
     ]);
     assert_eq!(code, 0, "{err}");
@@ -22,6 +25,8 @@ fn the_torque_rate_bound_holds_in_the_json_and_the_settings_are_reported() {
     assert_eq!(v["torque_rate_nm_per_ms"], 20.0);
     assert_eq!(v["step_timing"]["gain_per_m"], 8.0);
     assert_eq!(v["step_timing"]["deadband_m"], 0.1);
+    assert_eq!(v["flight"]["load_n"], 10.0);
+    assert_eq!(v["flight"]["min_s"], 0.01);
     // 20 N·m per ms, to round-off over the ten 0.1 ms steps of a millisecond (1e-9).
     for j in ["hip_r", "knee_r", "ankle_r", "hip_l", "knee_l", "ankle_l"] {
         let c = v["torque_change_max_nm_per_ms"][j].as_f64().expect(j);
@@ -38,6 +43,10 @@ fn smooth_and_recipe_flags_bad_input_is_one_line_and_exit_2() {
     assert_bad(&["walk", "--step-timing", "fast"], "--step-timing");
     assert_bad(&["walk", "--step-timing", "8:9"], "max_rate");
     assert_bad(&["walk", "--step-timing", "1:2:3:4"], "--step-timing");
+    assert_bad(&["walk", "--flight", "soft"], "--flight");
+    assert_bad(&["walk", "--flight", "10:2"], "min_s");
+    assert_bad(&["walk", "--flight", "10:0:1"], "--flight");
+    assert_bad(&["walk", "--mode", "report", "--flight", "10"], "--flight");
     assert_bad(
         &["walk", "--mode", "report", "--torque-rate-nm-per-ms", "20"],
         "--torque-rate-nm-per-ms",

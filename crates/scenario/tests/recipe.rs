@@ -97,7 +97,13 @@ fn a_recipe_replays_to_the_same_bits_and_stamps_its_files() {
 #[test]
 fn a_bad_recipe_is_refused_naming_where() {
     let d = dir("recipe_bad");
-    let cases: [(&str, String, &str); 5] = [
+    let settings_stage = |body: &str| {
+        TINY.replace(
+            "\"tune_weights\": {\"speed\": 3.0}}",
+            &format!("\"tune_weights\": {{\"speed\": 3.0}}}},\n    {{\"name\": \"c\", {body}}}"),
+        )
+    };
+    let cases: [(&str, String, &str); 9] = [
         (
             "unknown field",
             TINY.replace("\"seed\": 3,", "\"seed\": 3, \"sead\": 1,"),
@@ -132,6 +138,30 @@ fn a_bad_recipe_is_refused_naming_where() {
             TINY.replace("\"schema_version\": 1", "\"schema_version\": 7"),
             "schema_version",
         ),
+        (
+            "a tuning stage without a seed",
+            TINY.replace("\"seed\": 3, ", ""),
+            "stages[0].seed",
+        ),
+        (
+            "a settings stage with a seed",
+            settings_stage(
+                "\"tune\": false, \"seed\": 1, \"flight\": {\"load_n\": 10.0, \"min_s\": 0.01}",
+            ),
+            "stages[2].seed",
+        ),
+        (
+            "a settings stage with a swarm field",
+            settings_stage(
+                "\"tune\": false, \"tune_robust\": true, \"flight\": {\"load_n\": 10.0, \"min_s\": 0.01}",
+            ),
+            "stages[2].tune",
+        ),
+        (
+            "a settings stage that adds nothing",
+            settings_stage("\"tune\": false"),
+            "stages[2].tune",
+        ),
     ];
     for (what, text, want) in cases {
         let p = d.join("r.json");
@@ -144,6 +174,33 @@ fn a_bad_recipe_is_refused_naming_where() {
         .expect_err("missing")
         .to_string();
     assert!(missing.contains("cannot read"), "{missing}");
+}
+
+#[test]
+fn a_settings_stage_keeps_every_parameter_bit_for_bit_and_adds_the_rule() {
+    // Stage c (`"tune": false`) moves no parameter: its file equals stage b's parameters to
+    // the bit and carries the unloaded-stance rule; the product is stage c's file.
+    let d = dir("recipe_settings");
+    let path = d.join("tiny.json");
+    let text = TINY.replace(
+        "\"tune_weights\": {\"speed\": 3.0}}",
+        "\"tune_weights\": {\"speed\": 3.0}},\n    {\"name\": \"c\", \"tune\": false, \"flight\": {\"load_n\": 10.0, \"min_s\": 0.01}}",
+    );
+    std::fs::write(&path, text).expect("write");
+    let l = read_recipe(&path).expect("recipe");
+    let o = run_recipe(&l, &d.join("out"), "test", &mut Silent).expect("run");
+    assert_eq!(o.stages.len(), 3);
+    let b = read_tuned(&o.stages[1].file).expect("b");
+    let c = read_tuned(&o.product).expect("product");
+    for (x, y) in b.params.to_array().iter().zip(c.params.to_array()) {
+        assert_eq!(x.to_bits(), y.to_bits());
+    }
+    assert_eq!(b.flight, None);
+    let f = c.flight.expect("the rule");
+    assert_eq!((f.load_n, f.min_s), (10.0, 0.01));
+    assert_eq!(c.recipe.expect("stamped").stage, "c");
+    assert!(c.obtained.contains("moved no parameter"), "{}", c.obtained);
+    assert!(c.obtained.starts_with(&b.obtained), "{}", c.obtained);
 }
 
 #[test]

@@ -278,7 +278,7 @@ fn on_the_plan_the_allocation_with_planned_forces_gives_the_plans_own_torques() 
             q_contact,
             acc,
             limit: [1e4; 6],
-            stance_hip: 3 * stance,
+            stance_hip: Some(3 * stance),
             band: None,
         });
         assert!(!out.singular);

@@ -269,6 +269,9 @@ pub fn build_walker(
     if req.step_timing.is_some() {
         settings.step_timing = req.step_timing;
     }
+    if req.flight.is_some() {
+        settings.flight = req.flight;
+    }
     settings
         .validate()
         .map_err(|e| spec("params", e.to_string()))?;

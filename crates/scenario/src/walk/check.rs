@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 49] = [
+    pub const FIELDS: [&'static str; 50] = [
         "schema_version",
         "mode",
         "seconds",
@@ -54,6 +54,7 @@ impl WalkRequest {
         "qp_torque_rate",
         "torque_rate_nm_per_ms",
         "step_timing",
+        "flight",
         "shape_swing_fade",
         "tune",
         "tune_robust",
@@ -114,6 +115,7 @@ impl WalkRequest {
                 self.torque_rate_nm_per_ms.is_some(),
             ),
             ("step_timing", self.step_timing.is_some()),
+            ("flight", self.flight.is_some()),
             ("shape_swing_fade", self.shape_swing_fade.is_some()),
             ("tune", self.tune),
             ("tune_robust", self.tune_robust),
@@ -231,6 +233,10 @@ impl WalkRequest {
         if let Some(st) = &self.step_timing {
             st.validate("step_timing")
                 .map_err(|e| err("step_timing", e.to_string()))?;
+        }
+        if let Some(f) = &self.flight {
+            f.validate("flight")
+                .map_err(|e| err("flight", e.to_string()))?;
         }
         for (field, rate) in [
             ("qp_torque_rate", self.qp_torque_rate),

@@ -38,6 +38,10 @@ fn full() -> WalkRequest {
             max_rate: 2.0,
             deadband_m: 0.1,
         }),
+        flight: Some(biped_sim::balance::flight::Flight {
+            load_n: 10.0,
+            min_s: 0.01,
+        }),
         shape_swing_fade: Some(Default::default()),
         tune: true,
         tune_robust: true,
@@ -115,8 +119,17 @@ fn each_rule_names_its_field() {
         r
     }
     type Case = (fn(&mut WalkRequest), &'static str);
-    let cases: [Case; 11] = [
+    let cases: [Case; 12] = [
         (|r| r.slope_deg = Some(45.0), "slope_deg"),
+        (
+            |r| {
+                r.flight = Some(biped_sim::balance::flight::Flight {
+                    load_n: -1.0,
+                    min_s: 0.0,
+                })
+            },
+            "flight",
+        ),
         (
             |r| r.torque_rate_nm_per_ms = Some(f64::NAN),
             "torque_rate_nm_per_ms",

@@ -15,6 +15,7 @@ use std::path::PathBuf;
 
 use biped_model::Robot;
 use biped_sim::balance::SwingFade;
+use biped_sim::balance::flight::Flight;
 use biped_sim::balance::params::StepTiming;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -282,6 +283,10 @@ pub struct WalkRequest {
     /// `gain_per_m`, `max_rate`, `deadband_m`; default: the `params` file's, else none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_timing: Option<StepTiming>,
+    /// The unloaded-stance rule (`biped_sim::balance::flight::Flight`: `load_n`, `min_s`;
+    /// default: the `params` file's, else none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<Flight>,
     /// Joint kinds whose reshaping fades out over the swing (default: the file's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape_swing_fade: Option<SwingFade>,

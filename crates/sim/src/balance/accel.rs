@@ -6,7 +6,9 @@
 //! - swing thigh in the world frame (SIMBICON): θ_d = p_ref + q_ref,hip + c_d (d − d_ref) +
 //!   c_v (v − v_ref) after the reference toe-off, d and v the COM's position from the stance
 //!   ankle and its velocity (Yin, Loken, van de Panne 2007);
-//! - stance hip: free under computed torque (it holds the trunk), tracked under the QP;
+//! - stance hip: free under computed torque (it holds the trunk), tracked under the QP — and
+//!   under computed torque too while the stance foot is unloaded (the unloaded-stance rule,
+//!   [`crate::balance::flight`]), the trunk pitch then free instead;
 //! - stance ankle: its target moved by the foot's world-angle error × `foot_gain`;
 //! - the others: joint PD on the measured joint angles and rates.
 //!
@@ -35,6 +37,8 @@ pub(crate) struct Desired {
     /// The divergent component of motion's deviation, ξ − ξ_ref = (d − d_ref) + (v − v_ref)/ω,
     /// ω = √(g / z_COM), m.
     pub(crate) dcm_dev: f64,
+    /// Whether the stance hip's acceleration is free (computed torque, stance foot loaded).
+    pub(crate) stance_hip_free: bool,
 }
 
 impl Walker {
@@ -44,6 +48,7 @@ impl Walker {
         p: &BalanceParams,
         tg: &StepTargets,
         v: &ControlView<'_>,
+        unloaded_s: f64,
     ) -> Desired {
         let m = &self.plant.model;
         let d = v.data;
@@ -61,6 +66,13 @@ impl Walker {
         let omega = (m.gravity_mps2 / com[1].max(0.05)).sqrt();
         let dcm_dev = dev_d + dev_v / omega;
         let mut acc = [f64::NAN; NQ];
+        let qp = self.settings.whole_body_qp.is_some();
+        let unloaded = !qp
+            && self
+                .settings
+                .flight
+                .is_some_and(|f| f.active(v.foot_load_n[stance], unloaded_s));
+        let stance_hip_free = !unloaded;
         let a_pitch = pddr + p.trunk_kp * (pr + p.lean_rad - q[2]) + p.trunk_kd * (pdr - qd[2]);
         acc[2] = a_pitch;
         for j in 0..NJOINT {
@@ -76,7 +88,7 @@ impl Walker {
             } else if j % 3 == 0 && leg == stance {
                 // Free: the stance hip holds the trunk (computed torque); tracked too by the
                 // whole-body QP, which weighs it against the trunk pitch.
-                if self.settings.whole_body_qp.is_some() {
+                if qp || unloaded {
                     acc[3 + j] = qddr[j] + p.kp[j] * (qr[j] - qm) + p.kd[j] * (qdr[j] - qdm);
                 }
             } else if j % 3 == 2 && leg == stance {
@@ -93,7 +105,11 @@ impl Walker {
                 acc[3 + j] = qddr[j] + p.kp[j] * (qr[j] - qm) + p.kd[j] * (qdr[j] - qdm);
             }
         }
+        if unloaded {
+            acc[2] = f64::NAN;
+        }
         Desired {
+            stance_hip_free,
             acc,
             placement,
             dev_d,

@@ -3,7 +3,9 @@
 //! for the free-floating robot of report eq. 3.26 (D q̈ + C q̇ + G = Q).
 //!
 //! Every coordinate i has either a *known* acceleration a_i (a tracked joint, the trunk
-//! pitch) or an unknown one (x_UB, y_UB, the stance hip, a saturated joint); every joint has
+//! pitch) or an unknown one (x_UB, y_UB, the stance hip — or, with `stance_hip: None`, the
+//! trunk pitch instead: the unloaded stance of [`crate::balance::flight`] — a saturated
+//! joint); every joint has
 //! either an unknown torque (tracked) or a known one (saturated at its limit). The three
 //! base rows have no actuator (Q_b = contact only). The rows with a known generalised force
 //! (base, saturated joints) form a square system in the unknown accelerations,
@@ -43,8 +45,9 @@ pub struct AllocInput<'a> {
     pub acc: [f64; NQ],
     /// Torque limit per joint, N·m.
     pub limit: [f64; 6],
-    /// Joint index (0…5) of the stance hip, whose acceleration is always free.
-    pub stance_hip: usize,
+    /// Joint index (0…5) of the stance hip, whose acceleration is always free; `None`: every
+    /// joint's acceleration is as given (the trunk pitch then free instead).
+    pub stance_hip: Option<usize>,
     /// The torque-rate band (lo, hi) per joint, N·m, within ±`limit` (module header);
     /// `None`: the box is ±`limit`.
     pub band: Option<([f64; 6], [f64; 6])>,
@@ -242,7 +245,9 @@ pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
     }
     acc_known[0] = false;
     acc_known[1] = false;
-    acc_known[3 + inp.stance_hip] = false;
+    if let Some(h) = inp.stance_hip {
+        acc_known[3 + h] = false;
+    }
     let mut tau_known = [false; 6];
     let mut tau_fixed = [0.0; 6];
     let mut out = AllocOutput::default();
@@ -273,7 +278,7 @@ pub fn allocate_torques(inp: &AllocInput) -> AllocOutput {
                 } else {
                     out.rate_limited |= 1 << j;
                 }
-                if j == inp.stance_hip {
+                if Some(j) == inp.stance_hip {
                     acc_known[2] = false;
                     out.pitch_freed = true;
                 } else {

@@ -32,7 +32,7 @@ fn known_accelerations_are_met_by_forward_dynamics() {
         q_contact,
         acc: want,
         limit: [1e6; 6],
-        stance_hip: 0,
+        stance_hip: Some(0),
         band: None,
     });
     assert_eq!(out.saturated, 0);
@@ -72,7 +72,7 @@ fn saturated_torques_stay_at_the_limit_and_free_their_joint() {
         q_contact: [0.0, 588.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         acc: want,
         limit: [30.0; 6],
-        stance_hip: 0,
+        stance_hip: Some(0),
         band: None,
     };
     let out = allocate_torques(&inp);
@@ -113,7 +113,7 @@ fn a_band_as_wide_as_the_limits_is_the_limit_box() {
             0.0,
         ],
         limit: [30.0; 6],
-        stance_hip: 0,
+        stance_hip: Some(0),
         band: None,
     };
     let a = allocate_torques(&inp);
@@ -145,7 +145,7 @@ fn a_tight_band_holds_every_torque_and_frees_only_its_joints() {
         q_contact,
         acc: want,
         limit: [1e3; 6],
-        stance_hip: 0,
+        stance_hip: Some(0),
         band: None,
     });
     // The previous torques: the free demand, 3 N·m off at the knee and 0.5 at the ankle.
@@ -159,7 +159,7 @@ fn a_tight_band_holds_every_torque_and_frees_only_its_joints() {
         q_contact,
         acc: want,
         limit: [1e3; 6],
-        stance_hip: 0,
+        stance_hip: Some(0),
         band: Some(band),
     });
     for j in 0..6 {

@@ -101,7 +101,7 @@ impl Walker {
                     q_contact,
                     acc: des.acc,
                     limit,
-                    stance_hip: 3 * tg.stance,
+                    stance_hip: des.stance_hip_free.then_some(3 * tg.stance),
                     // The rate bound from the last step's torques, r · dt.
                     band: set.torque_rate_nm_per_ms.and_then(|r| {
                         s.held

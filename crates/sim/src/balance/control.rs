@@ -16,7 +16,9 @@
 //!   plus c_v (v − v_ref) after the reference's toe-off: SIMBICON's placement law on the
 //!   deviations of the COM position from the stance ankle, d, and COM velocity, v.
 //! - **Desired accelerations** a = q̈_ref + kp e + kd ė for five joints and the trunk pitch;
-//!   the stance hip and x_UB, y_UB are free; [`allocate_torques`] gives the six torques that
+//!   the stance hip and x_UB, y_UB are free (with `BalanceSettings::flight` and the stance
+//!   foot unloaded, the stance hip is tracked and the pitch free: [`crate::balance::flight`]);
+//!   [`allocate_torques`] gives the six torques that
 //!   realise them with the measured contact force, within the motor limits — or, with
 //!   `BalanceSettings::whole_body_qp`, the QP of [`crate::balance::wbc`] gives torques and
 //!   the loaded spheres' forces together (the stance hip then tracked as well), solved every
@@ -82,6 +84,9 @@ pub struct WalkerState {
     pub strikes: u32,
     /// Time the clock has waited at the current reference heel strike, s.
     pub waited_s: f64,
+    /// Time the stance foot's load has been below `BalanceSettings::flight`'s threshold, s
+    /// (0 while loaded, and without the setting).
+    pub unloaded_s: f64,
     /// Steps taken.
     pub steps: u64,
     /// The last allocation: the whole-body QP's, held between its solves; with a torque-rate
@@ -271,7 +276,7 @@ impl Walker {
     ) -> (BalanceStep, f64) {
         let tg = self.step_targets(p, s, base);
         let limit = crate::balance::limits::step_limits(&self.settings, &view.qd);
-        let des = self.desired_accelerations(p, &tg, view);
+        let des = self.desired_accelerations(p, &tg, view, s.unloaded_s);
         let (alloc, wbc) = self.allocate(s, &tg, &des, view, limit);
         let info = BalanceStep {
             alloc,
@@ -302,6 +307,13 @@ impl Walker {
     ) {
         if self.settings.whole_body_qp.is_some() || self.settings.torque_rate_nm_per_ms.is_some() {
             s.held = Some(info.alloc);
+        }
+        if let Some(f) = &self.settings.flight {
+            s.unloaded_s = if load[s.stance] < f.load_n {
+                s.unloaded_s + self.plant.dt()
+            } else {
+                0.0
+            };
         }
         let stance = s.stance;
         let clock = self.advance_clock(p, s, load[1 - stance], t, swing_phase, info.clock_rate);

@@ -21,6 +21,7 @@ mod clock;
 pub mod control;
 pub mod controller;
 pub mod estimator;
+pub mod flight;
 pub mod joint_stops;
 pub(crate) mod limits;
 pub mod params;

@@ -262,6 +262,9 @@ pub struct BalanceSettings {
     /// Step-timing adaptation from the divergent component of motion (module
     /// [`crate::balance::clock`]); `None`: the clock runs at real time.
     pub step_timing: Option<StepTiming>,
+    /// The unloaded-stance rule ([`crate::balance::flight`]): `None` keeps the stance hip
+    /// free whatever its foot's load.
+    pub flight: Option<crate::balance::flight::Flight>,
 }
 
 pub use crate::balance::step_timing::StepTiming;
@@ -283,6 +286,7 @@ impl Default for BalanceSettings {
             shape_swing_fade: crate::balance::shape::SwingFade::default(),
             torque_rate_nm_per_ms: None,
             step_timing: None,
+            flight: None,
         }
     }
 }
@@ -310,6 +314,9 @@ impl BalanceSettings {
         }
         if let Some(w) = &self.whole_body_qp {
             w.validate()?;
+        }
+        if let Some(f) = &self.flight {
+            f.validate("balance.flight")?;
         }
         if let Some(st) = &self.step_timing {
             st.validate("balance.step_timing")?;

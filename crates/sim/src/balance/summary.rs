@@ -80,6 +80,7 @@ pub fn summary_json(
         "shape_swing_fade": w.settings.shape_swing_fade,
         "torque_rate_nm_per_ms": w.settings.torque_rate_nm_per_ms,
         "step_timing": w.settings.step_timing,
+        "flight": w.settings.flight,
         "fallback_steps": m.fallback_steps,
         "estimator": match r.estimator_error {
             None => "oracle: the plant's true state (our walk's reference)",

@@ -85,6 +85,7 @@ impl Walker {
             offset: [0.0; NJOINT + 1],
             strikes: 0,
             waited_s: 0.0,
+            unloaded_s: 0.0,
             steps: 0,
             held: None,
         }

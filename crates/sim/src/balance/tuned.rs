@@ -58,6 +58,9 @@ pub struct TunedFile {
     /// The step-timing adaptation the parameters were tuned with (absent: none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_timing: Option<crate::balance::params::StepTiming>,
+    /// The unloaded-stance rule the parameters were tuned with (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<crate::balance::flight::Flight>,
     /// The recipe that wrote the file (`walk --tune --recipe`), if one did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recipe: Option<RecipeStamp>,
@@ -98,6 +101,10 @@ pub fn parse_tuned(text: &str, origin: &str) -> Result<TunedFile, SimError> {
         .map_err(|e| bad(origin, e.to_string()))?;
     if let Some(st) = &f.step_timing {
         st.validate("step_timing")
+            .map_err(|e| bad(origin, e.to_string()))?;
+    }
+    if let Some(fl) = &f.flight {
+        fl.validate("flight")
             .map_err(|e| bad(origin, e.to_string()))?;
     }
     if let Some(r) = f.torque_rate_nm_per_ms
@@ -153,6 +160,7 @@ impl TunedFile {
             shape_swing_fade: self.shape_swing_fade,
             torque_rate_nm_per_ms: self.torque_rate_nm_per_ms.or(base.torque_rate_nm_per_ms),
             step_timing: self.step_timing.or(base.step_timing),
+            flight: self.flight.or(base.flight),
             ..base
         };
         if let (None, Some(l)) = (&robot.torque_limits_nm, self.torque_limit_nm) {

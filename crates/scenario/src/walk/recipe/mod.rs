@@ -41,7 +41,8 @@ pub enum RecipeStart {
     File(PathBuf),
 }
 
-/// One swarm stage: the `tune_*` fields of a request, and its seed.
+/// One stage: a swarm stage (the `tune_*` fields of a request, and its seed), or, with
+/// `tune: false`, a stage that moves no parameter and only adds a setting (`flight`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecipeStage {
@@ -50,8 +51,15 @@ pub struct RecipeStage {
     /// Why it exists, one line.
     #[serde(default)]
     pub about: String,
-    /// The swarm's seed.
-    pub seed: u64,
+    /// Whether the swarm runs (default true); false: the parameters stay as they are.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub tune: bool,
+    /// The swarm's seed (a tuning stage needs one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The unloaded-stance rule from this stage on (`biped_sim::balance::flight::Flight`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<biped_sim::balance::flight::Flight>,
     /// Swarm size (default 32).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_particles: Option<usize>,
@@ -85,6 +93,14 @@ pub struct RecipeStage {
     /// One noise scenario per seed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_noise_seeds: Option<Vec<u64>>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// A recipe file (module header).
@@ -211,6 +227,44 @@ fn check(l: &LoadedRecipe) -> Result<(), ScenarioError> {
                 ),
             ));
         }
+        let at = |field: &str| format!("stages[{k}].{field}");
+        match (s.tune, s.seed) {
+            (true, None) => {
+                return Err(err(p, &at("seed"), "a tuning stage needs its swarm's seed"));
+            }
+            (false, Some(_)) => {
+                return Err(err(
+                    p,
+                    &at("seed"),
+                    "a stage with \"tune\": false runs no swarm; remove the seed",
+                ));
+            }
+            _ => {}
+        }
+        if !s.tune {
+            let untuned = RecipeStage {
+                name: s.name.clone(),
+                about: s.about.clone(),
+                tune: false,
+                seed: None,
+                flight: s.flight,
+                ..empty_stage()
+            };
+            if *s != untuned {
+                return Err(err(
+                    p,
+                    &at("tune"),
+                    "a stage with \"tune\": false moves no parameter: it takes no tune_* field",
+                ));
+            }
+            if s.flight.is_none() {
+                return Err(err(
+                    p,
+                    &at("tune"),
+                    "a stage with \"tune\": false must add a setting (flight)",
+                ));
+            }
+        }
         let req = stage_request(l, s, Path::new("start.json"));
         req.validate(&p.display().to_string())
             .map_err(|e| e.under(&format!("stages[{k}]")))?;
@@ -237,8 +291,13 @@ pub(crate) fn stage_request(l: &LoadedRecipe, s: &RecipeStage, from: &Path) -> W
         req.plan = Some(beside(l, p));
     }
     req.params = Some(from.to_path_buf());
-    req.tune = true;
-    req.seed = s.seed;
+    req.tune = s.tune;
+    if let Some(seed) = s.seed {
+        req.seed = seed;
+    }
+    if s.flight.is_some() {
+        req.flight = s.flight;
+    }
     req.tune_particles = s.tune_particles;
     req.tune_iterations = s.tune_iterations;
     req.tune_weights = s.tune_weights.clone();
@@ -251,4 +310,26 @@ pub(crate) fn stage_request(l: &LoadedRecipe, s: &RecipeStage, from: &Path) -> W
     req.tune_noise_deg = s.tune_noise_deg;
     req.tune_noise_seeds = s.tune_noise_seeds.clone();
     req
+}
+
+/// A stage with no field set (what a `"tune": false` stage may differ from).
+fn empty_stage() -> RecipeStage {
+    RecipeStage {
+        name: String::new(),
+        about: String::new(),
+        tune: true,
+        seed: None,
+        flight: None,
+        tune_particles: None,
+        tune_iterations: None,
+        tune_weights: None,
+        tune_window_s: None,
+        tune_robust: false,
+        tune_keep_shape: false,
+        tune_pushes_n: None,
+        tune_pushes_mid_stance: false,
+        tune_push_moments: None,
+        tune_noise_deg: None,
+        tune_noise_seeds: None,
+    }
 }

@@ -49,6 +49,7 @@ pub fn tuned_file_of(built: &BuiltWalker, ground: &str, recipe: Option<RecipeSta
         torque_limit_nm: Some(w.settings.torque_limit_nm),
         torque_rate_nm_per_ms: w.settings.torque_rate_nm_per_ms,
         step_timing: w.settings.step_timing,
+        flight: w.settings.flight,
         recipe,
     }
 }
@@ -75,7 +76,7 @@ pub fn tuned_differences(a: &TunedFile, b: &TunedFile) -> Vec<String> {
             d.push(format!("params.{name}: {} vs {}", pa[i], pb[i]));
         }
     }
-    let fields: [(&str, bool); 7] = [
+    let fields: [(&str, bool); 8] = [
         ("plan", a.plan == b.plan),
         (
             "planned_force_share",
@@ -90,6 +91,7 @@ pub fn tuned_differences(a: &TunedFile, b: &TunedFile) -> Vec<String> {
             a.torque_rate_nm_per_ms == b.torque_rate_nm_per_ms,
         ),
         ("step_timing", a.step_timing == b.step_timing),
+        ("flight", a.flight == b.flight),
     ];
     for (name, same) in fields {
         if !same {
@@ -134,6 +136,7 @@ pub fn run_recipe(
                 torque_limit_nm: None,
                 torque_rate_nm_per_ms: None,
                 step_timing: None,
+                flight: None,
                 recipe: Some(stamp("start")),
             };
             write_json(&start, &file)?;
@@ -152,7 +155,16 @@ pub fn run_recipe(
             write_json(&dir.join("stride_plan.json"), &plan.to_file())?;
         }
         let file = dir.join(format!("stage_{}.json", s.name));
-        write_json(&file, &tuned_file_of(&built, &ground, Some(stamp(&s.name))))?;
+        let mut tuned = tuned_file_of(&built, &ground, Some(stamp(&s.name)));
+        if !s.tune {
+            // No parameter moved: they were obtained as the previous stage says.
+            let prev = read_tuned(&from).map_err(|e| err(&from, "file", e.to_string()))?;
+            tuned.obtained = format!(
+                "{}; stage {} moved no parameter, it adds the unloaded-stance rule",
+                prev.obtained, s.name
+            );
+        }
+        write_json(&file, &tuned)?;
         stages.push(StageOutcome {
             name: s.name.clone(),
             file: file.clone(),
