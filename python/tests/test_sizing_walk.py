@@ -141,3 +141,16 @@ def test_the_torque_rate_bound_and_step_timing_walk_as_the_cli(cli):
         biped.walk(seconds=1.0, step_timing={"gain_per_m": 8.0, "max_rate": 9.0, "deadband_m": 0.1})
     with pytest.raises(ValueError, match="torque_rate_nm_per_ms"):
         biped.walk(seconds=1.0, torque_rate_nm_per_ms=-1.0)
+
+
+def test_the_unloaded_stance_rule_walks_as_the_cli(cli):
+    # The default set carries the rule (fixtures/walk/balanced.json, stage r2); a request
+    # field overrides it, as the CLI's --flight does, and a bad value names its field.
+    default = biped.walk(seconds=1.0).summary
+    assert default["flight"] == {"load_n": 10.0, "min_s": 0.01}
+    out = cli("walk", "--seconds", "2", "--flight", "20:0.02", "--json")
+    s = biped.walk(seconds=2.0, flight={"load_n": 20.0, "min_s": 0.02}).summary
+    assert s["flight"] == out["flight"] == {"load_n": 20.0, "min_s": 0.02}
+    assert s["distance_m"] == pytest.approx(out["distance_m"], rel=1e-12)
+    with pytest.raises(ValueError, match="flight"):
+        biped.walk(seconds=1.0, flight={"load_n": 10.0, "min_s": 5.0})
