@@ -265,14 +265,21 @@ pub fn fit_motors(
             });
         } else if let Some(&k) = failing.iter().find(|&&k| pick[k] + 1 >= order.len()) {
             let kf = &kinds[k];
-            outcome = Some(format!(
-                "no catalogue motor holds the {}: the largest, {}, leaves peak margin {:.2}, RMS margin {:.2}, envelope margin {}",
-                KINDS[k],
-                kf.motor,
-                kf.peak_margin,
-                kf.rms_margin,
-                kf.envelope_margin.map_or("-".into(), |m| format!("{m:.2}"))
-            ));
+            outcome = Some(match stop {
+                // A walk that fell has no margins to give (its check reads inf / none).
+                Some(t) if !completed => format!(
+                    "no catalogue motor holds the {}: with the largest, {}, the walk falls at {t:.2} s",
+                    KINDS[k], kf.motor
+                ),
+                _ => format!(
+                    "no catalogue motor holds the {}: the largest, {}, leaves peak margin {:.2}, RMS margin {:.2}, envelope margin {}",
+                    KINDS[k],
+                    kf.motor,
+                    kf.peak_margin,
+                    kf.rms_margin,
+                    kf.envelope_margin.map_or("-".into(), |m| format!("{m:.2}"))
+                ),
+            });
         } else if rounds >= MAX_ROUNDS {
             outcome = Some(format!("stopped after {MAX_ROUNDS} walks"));
         }
