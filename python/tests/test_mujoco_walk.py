@@ -151,9 +151,10 @@ def test_sole_conversion_equals_mujocos_contact_forces(robot, start):
 
 def test_three_second_mujoco_loop_walks(robot, start):
     # As measured (MuJoCo 4.2.0, the exported MJCF with the contact mapped from the rubber
-    # sole, docs/mujoco.md "The controller in MuJoCo"): 3 s without a fall, the hip 1.86 m
-    # forward, three heel strikes per foot 0.91-0.95 s apart; 1.7 m is 9 % below the measured
-    # distance.
+    # sole, docs/mujoco.md "The controller in MuJoCo"): 3 s without a fall, the hip 1.60 m
+    # forward, three heel strikes per foot 0.96-1.02 s apart, with today's default set (the
+    # unloaded-stance rule acts in MuJoCo's first steps; 1.86 m and 0.91-0.95 s before it);
+    # 1.45 m is 9 % below the measured distance.
     q, qd, _, _ = start
     mp = mujoco_plant(robot, q, qd)
     wall = time.perf_counter()
@@ -162,7 +163,7 @@ def test_three_second_mujoco_loop_walks(robot, start):
     assert wall < 180, f"the 3 s loop took {wall:.0f} s"
     assert res["fell"] is None, res["fell"]
     assert res["steps"] == 30000
-    assert res["distance_m"] > 1.7, res["distance_m"]
+    assert res["distance_m"] > 1.45, res["distance_m"]
     for strikes in res["strikes"]:  # right, left: a regular gait, stride 0.8-1.1 s (ours 0.94 s)
         assert len(strikes) >= 3, res["strikes"]
         assert 0.8 < np.diff(strikes).min() and np.diff(strikes).max() < 1.1, res["strikes"]

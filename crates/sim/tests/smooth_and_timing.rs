@@ -1,6 +1,7 @@
 //! Issue 22's torque-rate band in the computed-torque allocation and the step-timing
 //! adaptation: the band holds every step of a free walk (and binds: the same walk without it
-//! steps further), and with a zero gain the step timing is bit for bit the walk without it.
+//! steps further), with a zero gain the step timing is bit for bit the walk without it, and the
+//! unloaded-stance rule holds the hip in flight (module `unloaded_stance`).
 
 use biped_sim::Workspace;
 use biped_sim::balance::params::StepTiming;
@@ -152,3 +153,7 @@ fn pushes_spread_over_the_stride_add_a_scenario_per_moment_and_push() {
     assert_eq!(spread.evaluations, 3 * (2 + 3 * 2));
     assert_ne!(one.cost.to_bits(), spread.cost.to_bits());
 }
+
+/// The unloaded-stance rule, in this binary (one test binary less to link).
+#[path = "smooth/unloaded_stance.rs"]
+mod unloaded_stance;
