@@ -34,17 +34,12 @@ impl Flight {
 
     /// Checks every value; `field` names it in the error.
     pub fn validate(&self, field: &str) -> Result<(), SimError> {
-        for (name, v, lo, hi) in [
-            ("load_n", self.load_n, 0.0, 1000.0),
-            ("min_s", self.min_s, 0.0, 1.0),
-        ] {
-            if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(SimError::BadSetting {
-                    field: format!("{field}.{name}"),
-                    message: format!("must be in [{lo}, {hi}], got {v}"),
-                });
-            }
-        }
-        Ok(())
+        crate::balance::params::check_closed_ranges(
+            field,
+            &[
+                ("load_n", self.load_n, 0.0, 1000.0),
+                ("min_s", self.min_s, 0.0, 1.0),
+            ],
+        )
     }
 }

@@ -269,6 +269,23 @@ pub struct BalanceSettings {
 
 pub use crate::balance::step_timing::StepTiming;
 
+/// Checks that each `(name, value, lo, hi)` is finite and within [lo, hi]; the error names
+/// `field.name` (the settings groups `step_timing` and `flight` share this rule).
+pub(crate) fn check_closed_ranges(
+    field: &str,
+    items: &[(&str, f64, f64, f64)],
+) -> Result<(), SimError> {
+    for &(name, v, lo, hi) in items {
+        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+            return Err(SimError::BadSetting {
+                field: format!("{field}.{name}"),
+                message: format!("must be in [{lo}, {hi}], got {v}"),
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Default for BalanceSettings {
     fn default() -> Self {
         BalanceSettings {

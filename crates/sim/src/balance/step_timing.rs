@@ -35,19 +35,14 @@ impl StepTiming {
 
     /// Checks every value; `field` names it in the error.
     pub fn validate(&self, field: &str) -> Result<(), SimError> {
-        for (name, v, lo, hi) in [
-            ("gain_per_m", self.gain_per_m, 0.0, 100.0),
-            ("max_rate", self.max_rate, 1.0, 3.0),
-            ("deadband_m", self.deadband_m, 0.0, 1.0),
-        ] {
-            if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(SimError::BadSetting {
-                    field: format!("{field}.{name}"),
-                    message: format!("must be in [{lo}, {hi}], got {v}"),
-                });
-            }
-        }
-        Ok(())
+        crate::balance::params::check_closed_ranges(
+            field,
+            &[
+                ("gain_per_m", self.gain_per_m, 0.0, 100.0),
+                ("max_rate", self.max_rate, 1.0, 3.0),
+                ("deadband_m", self.deadband_m, 0.0, 1.0),
+            ],
+        )
     }
 }
 

@@ -13,15 +13,11 @@ use biped_sim::balance::{
     BalanceParams, BalanceSettings, External, GroundChoice, Walker, balanced_walker,
 };
 
-/// The default set's parameters (fixtures/walk/balanced.json).
+/// The default set's parameters (fixtures/walk/balanced.json, embedded in biped-sim).
 fn default_params() -> BalanceParams {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/walk/balanced.json"
-    );
-    let text = std::fs::read_to_string(path).expect("fixtures/walk/balanced.json");
-    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
-    serde_json::from_value(v["params"].clone()).expect("params")
+    biped_sim::balance::parse_tuned(biped_sim::balance::BALANCED_JSON, "balanced.json")
+        .expect("the committed set")
+        .params
 }
 
 fn walker(flight: Option<Flight>) -> Walker {
