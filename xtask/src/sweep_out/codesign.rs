@@ -21,6 +21,10 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
         let mut v: Value = serde_json::from_str(&biped_model::read_text(&spec)?)?;
         v["analyses"]["motors"]["walk"]["seconds"] = 2.0.into();
         v["analyses"]["motors"]["walk"]["push_test"] = false.into();
+        // A small per-design tuning (the full budget, 12 x 8 of 6 s windows, is 97 % of
+        // --quick's time): the same path, a cheaper swarm.
+        v["analyses"]["motors"]["tune"] =
+            serde_json::json!({"particles": 6, "iterations": 3, "window_s": 2.0, "seed": 1});
         v["pareto"] = Value::Null;
         v["objective"] = serde_json::json!({"metric": "motors.mass_kg", "goal": "min"});
         spec = dir.join("codesign_quick.json");
@@ -45,6 +49,9 @@ pub fn reproduce(rep: &mut crate::report::Report) -> Result<()> {
     s.text(
         "`cargo xtask sweep --spec fixtures/sweeps/codesign_4.json`: the default legs with the trunk mass −20 … +20 %. Per design (docs/sweeps.md, `analyses.motors`): start from the lightest catalogue motors that hold the human gait per joint kind (report §1.3's three checks), walk the design's own free walk on those motors' torque–speed envelopes, and take the next motor up (by peak, then mass) for each joint kind whose own walk fails peak, envelope or RMS ≤ rated, until all hold and the walk keeps ≥ 0.7 of its reference's speed, no joint on its envelope more than 10 % of the walk. Each walk carries its motors: their mass on the trunk (hips), thigh (knee) and shank (ankle), their geared rotor inertia as joint armature where the datasheet gives it. A design the committed set does not walk on its motors is re-tuned, warm, with a short swarm (12 × 8 of 6 s windows; at most once per motor set, three in all). The report sizes one motor type for all joints on the human gait alone; this asks what the robot's own walk needs. Simplifications: one motor per planar ankle joint; the start is sized on the design without motors. Table: `sweep_codesign/sweep/table.md`.",
     );
+    if quick {
+        s.text("`--quick`: 2 s walks without the push test, the mass objective alone, and re-tuning with 6 particles × 3 iterations of 2 s windows instead of 12 × 8 of 6 s.");
+    }
     let get = |r: &Row, c: &str| r.metrics.get(c).cloned().unwrap_or(Value::Null);
     let short = |v: Value| {
         v.as_str().map_or("—".to_string(), |n| {
