@@ -37,6 +37,11 @@ walk-balanced:
 walk-pushes:
     cargo xtask walk --seconds 10 --push-random 24 --push-ns 30
 
+# One tuning stage in less than half the standard's time (issue 26): half the swarm, 18 iterations, the
+# particles starting near the start set (docs/performance.md, "Tuning"); ROBOT a robot file
+tune-fast ROBOT="fixtures/robot.json":
+    cargo xtask walk --robot {{ROBOT}} --tune --tune-particles 16 --tune-iterations 18 --tune-init-spread 0.1 --out target/tune-fast
+
 # Regenerate the default walker from its recipe, stage by stage, and compare it bit for bit
 # with fixtures/walk/balanced.json (issue 22; about 5 min on 2 cores)
 walk-regenerate recipe="fixtures/walk/recipes/default.json":

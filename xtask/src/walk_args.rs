@@ -170,6 +170,10 @@ pub struct Args {
     /// With --tune: the rollout window, s [default: 6].
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub tune_window_s: Option<f64>,
+    /// With --tune: start the other particles within ± this share of each parameter's range
+    /// around the start set, in (0, 1] [default: over the whole bounds].
+    #[arg(long, help_heading = "Free walk (mode balanced)")]
+    pub tune_init_spread: Option<f64>,
     /// Find the largest survived 0.1 s pushes at mid-stance, both ways.
     #[arg(long, help_heading = "Free walk (mode balanced)")]
     pub push_test: bool,
@@ -390,6 +394,7 @@ impl Args {
                 .map(parse_weights)
                 .transpose()?,
             tune_window_s: self.tune_window_s,
+            tune_init_spread: self.tune_init_spread,
             push_test: self.push_test,
             push_scan: self.push_scan,
             push: if self.push.is_empty() {

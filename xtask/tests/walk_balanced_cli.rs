@@ -233,6 +233,14 @@ fn plan_flags_bad_input_is_one_line_and_exit_2() {
         "--tune-keep-shape needs --tune",
     );
     assert_bad(
+        &["walk", "--tune-init-spread", "0.1"],
+        "--tune-init-spread needs --tune",
+    );
+    assert_bad(
+        &["walk", "--tune", "--tune-init-spread", "1.5"],
+        "--tune-init-spread",
+    );
+    assert_bad(
         &[
             "walk",
             "--mode",

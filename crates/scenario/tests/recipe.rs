@@ -103,7 +103,15 @@ fn a_bad_recipe_is_refused_naming_where() {
             &format!("\"tune_weights\": {{\"speed\": 3.0}}}},\n    {{\"name\": \"c\", {body}}}"),
         )
     };
-    let cases: [(&str, String, &str); 9] = [
+    let cases: [(&str, String, &str); 10] = [
+        (
+            "a spread out of (0, 1]",
+            TINY.replace(
+                "\"tune_particles\": 4, \"tune_iterations\": 2, \"tune_window_s\": 1.0}",
+                "\"tune_particles\": 4, \"tune_iterations\": 2, \"tune_window_s\": 1.0, \"tune_init_spread\": 2.0}",
+            ),
+            "stages[0].tune_init_spread",
+        ),
         (
             "unknown field",
             TINY.replace("\"seed\": 3,", "\"seed\": 3, \"sead\": 1,"),

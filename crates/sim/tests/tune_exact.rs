@@ -152,3 +152,28 @@ fn noise_scenarios_add_one_rollout_per_seed_and_are_judged() {
         "no noise: no scenario, the same outcome bit for bit"
     );
 }
+
+/// Local starts (issue 26, `TuneConfig::init_spread`): deterministic whatever the thread
+/// count, and a spread changes the search (another outcome than the bounds-wide draw).
+/// Out-of-range spreads are refused naming the field.
+#[test]
+fn local_starts_are_deterministic_and_move_the_search() {
+    let w = walker();
+    let mut cfg = small(w.params);
+    cfg.particles = 6;
+    cfg.iterations = 3;
+    cfg.window_s = 1.0;
+    let wide = tune(&w, &cfg, |_, _| {}).expect("wide");
+    let mut local = cfg.clone();
+    local.init_spread = Some(0.1);
+    let two = on_threads(2, || tune(&w, &local, |_, _| {}).expect("local, 2 threads"));
+    let one = on_threads(1, || tune(&w, &local, |_, _| {}).expect("local, 1 thread"));
+    assert_eq!(one, two);
+    assert_ne!(two, wide, "the spread moves where the swarm starts");
+    for bad in [0.0, -0.1, 1.5, f64::NAN] {
+        let mut b = cfg.clone();
+        b.init_spread = Some(bad);
+        let e = tune(&w, &b, |_, _| {}).expect_err("refused").to_string();
+        assert!(e.contains("tune_init_spread"), "{e}");
+    }
+}

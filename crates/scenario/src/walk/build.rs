@@ -373,6 +373,7 @@ pub fn tune_config(req: &WalkRequest, start: biped_sim::balance::BalanceParams) 
     if let Some(w) = req.tune_window_s {
         cfg.window_s = w;
     }
+    cfg.init_spread = req.tune_init_spread;
     cfg
 }
 

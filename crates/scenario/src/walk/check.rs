@@ -22,7 +22,7 @@ pub const TUNE_WEIGHT_NAMES: [&str; 8] = [
 
 impl WalkRequest {
     /// Every field's name (as in files, flags with `-` for `_`, and Python's keywords).
-    pub const FIELDS: [&'static str; 50] = [
+    pub const FIELDS: [&'static str; 51] = [
         "schema_version",
         "mode",
         "seconds",
@@ -68,6 +68,7 @@ impl WalkRequest {
         "tune_push_moments",
         "tune_noise_deg",
         "tune_noise_seeds",
+        "tune_init_spread",
         "push_test",
         "push",
         "push_random",
@@ -129,6 +130,7 @@ impl WalkRequest {
             ("tune_push_moments", self.tune_push_moments.is_some()),
             ("tune_noise_deg", self.tune_noise_deg.is_some()),
             ("tune_noise_seeds", self.tune_noise_seeds.is_some()),
+            ("tune_init_spread", self.tune_init_spread.is_some()),
             ("push_test", self.push_test),
             ("push", self.push.is_some()),
             ("push_random", self.push_random.is_some()),
@@ -391,6 +393,7 @@ impl WalkRequest {
                 ("tune_push_moments", self.tune_push_moments.is_some()),
                 ("tune_noise_deg", self.tune_noise_deg.is_some()),
                 ("tune_noise_seeds", self.tune_noise_seeds.is_some()),
+                ("tune_init_spread", self.tune_init_spread.is_some()),
             ];
             if let Some((f, _)) = needs.iter().find(|n| n.1) {
                 return Err(err(f, "needs `tune`".into()));
@@ -406,6 +409,16 @@ impl WalkRequest {
             return Err(err(
                 "tune_iterations",
                 format!("{i}: need 1–10000 iterations"),
+            ));
+        }
+        if let Some(r) = self.tune_init_spread
+            && !(r.is_finite() && r > 0.0 && r <= 1.0)
+        {
+            return Err(err(
+                "tune_init_spread",
+                format!(
+                    "{r}: the start spread must be in (0, 1], a share of each parameter's range"
+                ),
             ));
         }
         if let Some(w) = self.tune_window_s

@@ -55,6 +55,7 @@ fn full() -> WalkRequest {
         tune_push_moments: Some(4),
         tune_noise_deg: Some(0.5),
         tune_noise_seeds: Some(vec![1, 2]),
+        tune_init_spread: Some(0.1),
         push_test: true,
         push: Some(vec![crate::walk::request::PushSpec {
             force_n: 100.0,
@@ -190,6 +191,18 @@ fn each_rule_names_its_field() {
     let mut untuned = noisy(Some(0.5), Some(vec![1]));
     untuned.tune = false;
     assert_eq!(field(&untuned), "tune_noise_deg");
+    // The local starts' spread: in (0, 1], only with `tune`.
+    let spread = |r: f64, tune: bool| WalkRequest {
+        tune,
+        tune_init_spread: Some(r),
+        ..WalkRequest::default()
+    };
+    assert!(spread(0.1, true).validate("t").is_ok());
+    assert!(spread(1.0, true).validate("t").is_ok());
+    for r in [0.0, -0.1, 1.01, f64::NAN, f64::INFINITY] {
+        assert_eq!(field(&spread(r, true)), "tune_init_spread", "{r}");
+    }
+    assert_eq!(field(&spread(0.1, false)), "tune_init_spread");
 }
 
 #[test]

@@ -331,6 +331,11 @@ pub struct WalkRequest {
     /// `tune_noise_deg` of joint-angle noise of that seed (`TuneConfig::noise_seeds`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_noise_seeds: Option<Vec<u64>>,
+    /// With `tune`: start the other particles within ± this share of each parameter's
+    /// range around the start set, in (0, 1] (`TuneConfig::init_spread`; default: over the
+    /// whole bounds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_init_spread: Option<f64>,
     /// Also find the largest 0.1 s pushes survived at mid-stance, both ways.
     #[serde(default, skip_serializing_if = "is_false")]
     pub push_test: bool,

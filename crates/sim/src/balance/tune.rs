@@ -30,6 +30,7 @@
 //! fewer steps.
 
 pub mod cost;
+pub mod spread;
 
 use rayon::prelude::*;
 
@@ -82,6 +83,12 @@ pub struct TuneConfig {
     /// One more scenario per seed (issue 22): the start snapshot walked with `noise_rad` of
     /// joint-angle noise of that seed, so that the swarm judges noise tolerance. Empty: none.
     pub noise_seeds: Vec<u64>,
+    /// Where the other particles start (issue 26, "tuning twice as fast"): `None`, uniformly
+    /// over the parameter bounds (the swarm's own draw); `Some(r)`, uniformly within ±r of
+    /// each bound's range around the warm start (clipped to the bounds; module
+    /// [`crate::balance::tune::spread`]), so that a warm-started stage searches near the set
+    /// it refines instead of spending rollouts on sets that fall at once.
+    pub init_spread: Option<f64>,
 }
 
 impl TuneConfig {
@@ -108,6 +115,7 @@ impl TuneConfig {
             free: Vec::new(),
             noise_rad: 0.0,
             noise_seeds: Vec::new(),
+            init_spread: None,
         }
     }
 }
@@ -222,6 +230,14 @@ fn tune_on_with<F: FnMut(usize, f64)>(
             expected: NPARAM,
         });
     }
+    if let Some(r) = cfg.init_spread
+        && !(r > 0.0 && r <= 1.0)
+    {
+        return Err(SimError::BadSetting {
+            field: "tune_init_spread".into(),
+            message: format!("must be in (0, 1] (a share of each parameter's range), got {r}"),
+        });
+    }
     let idx: Vec<usize> = (0..NPARAM)
         .filter(|&i| cfg.free.is_empty() || cfg.free[i])
         .collect();
@@ -245,7 +261,11 @@ fn tune_on_with<F: FnMut(usize, f64)>(
         .iter()
         .map(|&i| start_full[i].clamp(PARAM_BOUNDS[i].0, PARAM_BOUNDS[i].1))
         .collect();
-    let mut swarm = biped_pso::Swarm::with_warm_start(bounds, swarm_cfg, &[start_x])?;
+    let starts = match cfg.init_spread {
+        None => vec![start_x],
+        Some(r) => spread::local_starts(&start_x, &bounds, r, cfg.particles, cfg.seed),
+    };
+    let mut swarm = biped_pso::Swarm::with_warm_start(bounds, swarm_cfg, &starts)?;
     // Snapshots: the start, and the state reached by the warm start after `window_s` (when
     // it gets there upright), so that a particle is judged on starting *and* on walking on.
     let first = walker.initial_state(cfg.phase0);

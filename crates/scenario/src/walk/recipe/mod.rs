@@ -93,6 +93,10 @@ pub struct RecipeStage {
     /// One noise scenario per seed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tune_noise_seeds: Option<Vec<u64>>,
+    /// The other particles start within ± this share of each range around the stage's
+    /// start (default: over the whole bounds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tune_init_spread: Option<f64>,
 }
 
 fn yes() -> bool {
@@ -200,6 +204,7 @@ fn check(l: &LoadedRecipe) -> Result<(), ScenarioError> {
         ("tune_push_moments", q.tune_push_moments.is_some()),
         ("tune_noise_deg", q.tune_noise_deg.is_some()),
         ("tune_noise_seeds", q.tune_noise_seeds.is_some()),
+        ("tune_init_spread", q.tune_init_spread.is_some()),
         ("plan_stride", q.plan_stride),
         ("replan", q.replan),
     ] {
@@ -309,6 +314,7 @@ pub(crate) fn stage_request(l: &LoadedRecipe, s: &RecipeStage, from: &Path) -> W
     req.tune_push_moments = s.tune_push_moments;
     req.tune_noise_deg = s.tune_noise_deg;
     req.tune_noise_seeds = s.tune_noise_seeds.clone();
+    req.tune_init_spread = s.tune_init_spread;
     req
 }
 
@@ -331,5 +337,6 @@ fn empty_stage() -> RecipeStage {
         tune_push_moments: None,
         tune_noise_deg: None,
         tune_noise_seeds: None,
+        tune_init_spread: None,
     }
 }
