@@ -1,6 +1,7 @@
 //! A dynamics step allocates nothing (Model/Data split): a counting global allocator
 //! (stats_alloc) around 1000 RK4 and Euler steps with a PD torque closure. The only test in
-//! this binary, so no other test allocates meanwhile.
+//! this binary, run without libtest's harness (crates/dyn/Cargo.toml), so no other thread
+//! allocates meanwhile.
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: unwrap is the assertion; indices mirror the equations
 
 use biped_dyn::{Data, Integrator, Method, Model, State, step};
@@ -10,7 +11,11 @@ use std::alloc::System;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
+fn main() {
+    step_allocates_nothing();
+    println!("test step_allocates_nothing ... ok");
+}
+
 fn step_allocates_nothing() {
     let robot = biped_model::Robot::default_robot().unwrap();
     let model = Model::new(&robot).unwrap();

@@ -1,7 +1,8 @@
 //! The sensor-only controller's cycle allocates nothing (issue 23: "allocation-free"): a
 //! counting global allocator (stats_alloc) around 2000 cycles of `Controller::step` fed by
 //! our plant's sensor model, computed torque (the default set) and the whole-body QP (the QP
-//! set). The only test in this binary, so no other test allocates meanwhile.
+//! set). Run without libtest's harness (crates/sim/Cargo.toml): `main` below is the test, and
+//! no other thread allocates meanwhile.
 #![allow(clippy::unwrap_used)] // tests: unwrap is the assertion
 
 use biped_sim::Workspace;
@@ -15,7 +16,11 @@ use std::alloc::System;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
+fn main() {
+    a_control_cycle_allocates_nothing();
+    println!("test a_control_cycle_allocates_nothing ... ok");
+}
+
 fn a_control_cycle_allocates_nothing() {
     let robot = biped_model::Robot::default_robot().unwrap();
     let ct = balanced_walker(
