@@ -50,5 +50,5 @@ pub use handlers::{Boundary, VelocityHandler, confine, confine_particle};
 pub use history::{History, IterationRecord, Rows};
 pub use minimize::{Outcome, evaluate_parallel, minimize, minimize_with, run, run_with};
 pub use preset::Variant;
-pub use swarm::{StopReason, Swarm};
+pub use swarm::{StopReason, Swarm, uniform};
 pub use topology::Topology;

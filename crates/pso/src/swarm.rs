@@ -48,8 +48,9 @@ impl std::fmt::Display for StopReason {
     }
 }
 
-/// Uniform f64 in [0, 1) from the top 53 bits of one `u64` draw.
-pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+/// Uniform f64 in [0, 1) from the top 53 bits of one `u64` draw (the swarm's every draw;
+/// public so that callers drawing start positions use the same mapping).
+pub fn uniform(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 

@@ -49,6 +49,16 @@ fn small(start: BalanceParams) -> TuneConfig {
     cfg
 }
 
+/// `small` with another budget (the smaller runs below keep the tests' time down).
+fn sized(start: BalanceParams, particles: usize, iterations: usize, window_s: f64) -> TuneConfig {
+    TuneConfig {
+        particles,
+        iterations,
+        window_s,
+        ..small(start)
+    }
+}
+
 fn on_threads(threads: usize, f: impl FnOnce() -> TuneOutcome + Send) -> TuneOutcome {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -100,10 +110,7 @@ fn the_small_tuning_run_replays_the_result_recorded_before_the_speed_up() {
     assert_eq!(got["evaluations"], want["evaluations"]);
     // One thread against two: the same outcome, the work included (on a smaller run, 6 × 4
     // × 1 s, to keep the test's time down; the thread count decides nothing in either).
-    let mut tiny = small(w.params);
-    tiny.particles = 6;
-    tiny.iterations = 4;
-    tiny.window_s = 1.0;
+    let tiny = sized(w.params, 6, 4, 1.0);
     let two = on_threads(2, || tune(&w, &tiny, |_, _| {}).expect("tune"));
     let one = on_threads(1, || tune(&w, &tiny, |_, _| {}).expect("tune"));
     assert_eq!(one, two);
@@ -129,10 +136,7 @@ fn the_small_tuning_run_replays_the_result_recorded_before_the_speed_up() {
 #[test]
 fn noise_scenarios_add_one_rollout_per_seed_and_are_judged() {
     let w = walker();
-    let mut cfg = small(w.params);
-    cfg.particles = 4;
-    cfg.iterations = 2;
-    cfg.window_s = 1.0;
+    let cfg = sized(w.params, 4, 2, 1.0);
     let plain = tune(&w, &cfg, |_, _| {}).expect("plain");
     let mut noisy = cfg.clone();
     noisy.noise_rad = 3.0_f64.to_radians();
@@ -159,10 +163,7 @@ fn noise_scenarios_add_one_rollout_per_seed_and_are_judged() {
 #[test]
 fn local_starts_are_deterministic_and_move_the_search() {
     let w = walker();
-    let mut cfg = small(w.params);
-    cfg.particles = 6;
-    cfg.iterations = 3;
-    cfg.window_s = 1.0;
+    let cfg = sized(w.params, 6, 3, 1.0);
     let wide = tune(&w, &cfg, |_, _| {}).expect("wide");
     let mut local = cfg.clone();
     local.init_spread = Some(0.1);

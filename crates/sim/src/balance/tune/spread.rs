@@ -13,17 +13,12 @@
 //! constriction, zero initial velocities for the default preset): a local start narrows where
 //! the search begins, not where it may go (the bounds are the same).
 
-use biped_pso::Bounds;
+use biped_pso::{Bounds, uniform};
 use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 
 /// Mixed into the swarm's seed so the starts' stream differs from the swarm's own.
 const STREAM: u64 = 0x5EED_57A2_75A1_0CA1;
-
-/// Uniform f64 in [0, 1) from the top 53 bits of one draw.
-fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-}
 
 /// `particles` start positions: `x0` first, then the local draws of the module header.
 /// `r` must be in (0, 1] (checked by the caller's validation).
@@ -41,7 +36,7 @@ pub fn local_starts(
     for _ in 1..particles {
         let row = (0..x0.len())
             .map(|j| {
-                let u = unit(&mut rng);
+                let u = uniform(&mut rng);
                 (x0[j] + (2.0 * u - 1.0) * r * bounds.range(j)).clamp(lo[j], hi[j])
             })
             .collect();
